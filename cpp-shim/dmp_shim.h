@@ -1,0 +1,29 @@
+// lammps-dmp: shared plumbing of the C++ shim. The shim holds LAMMPS plumbing only
+// (allocation, neighbour requests, communication, error reporting); the physics is in
+// Rust behind dmp_core.h (generated from rust/ffi.rs).
+#ifndef DMP_SHIM_H
+#define DMP_SHIM_H
+
+#include "dmp_core.h"
+
+namespace LAMMPS_NS {
+class LAMMPS;
+class Atom;
+}
+
+namespace dmp {
+
+// Views of LAMMPS' per-atom arrays for one call into Rust.
+DmpAtoms atoms_view(LAMMPS_NS::Atom *atom);
+DmpIntegrate integrate_view(LAMMPS_NS::Atom *atom, int nlocal, int groupbit, double dtf, double dtv);
+
+// Register every style and command of the package in this LAMMPS instance.
+// Returns the number of registry entries made.
+int register_styles(LAMMPS_NS::LAMMPS *lmp);
+
+// Names the style when the atom style lacks SPH fields (rho, esph, ...).
+void require_sph_atom_style(LAMMPS_NS::LAMMPS *lmp, const char *style, bool need_vest, bool need_cv);
+
+}    // namespace dmp
+
+#endif

@@ -1,0 +1,80 @@
+// lammps-dmp: plumbing of fix sph and fix sph/stationary; the integrators are rust/integrate.rs.
+#include "fix_sph.h"
+
+#include "dmp_shim.h"
+
+#include "atom.h"
+#include "error.h"
+#include "force.h"
+#include "update.h"
+
+#include <string>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using namespace dmp;
+
+enum { SETUP = 0, INITIAL = 1, FINAL = 2, STATIONARY_HALF = 3 };
+
+FixSPH::FixSPH(LAMMPS *lmp, int narg, char **arg, bool stationary_) :
+    Fix(lmp, narg, arg), stationary(stationary_), dtv(0.0), dtf(0.0)
+{
+  std::string label = std::string("fix ") + arg[2];
+  if (narg != 3)
+    error->all(FLERR, label + ": expects no arguments after the group (fix ID group " + arg[2] +
+                          "), got " + std::to_string(narg - 3));
+  require_sph_atom_style(lmp, label.c_str(), !stationary, false);
+  time_integrate = stationary ? 0 : 1;
+}
+
+int FixSPH::setmask()
+{
+  int mask = INITIAL_INTEGRATE | FINAL_INTEGRATE;
+  if (!stationary) mask |= PRE_FORCE;
+  return mask;
+}
+
+void FixSPH::init()
+{
+  reset_dt();
+}
+
+void FixSPH::reset_dt()
+{
+  dtv = update->dt;
+  dtf = 0.5 * update->dt * force->ftm2v;
+}
+
+void FixSPH::stage(int which)
+{
+  int nlocal = atom->nlocal;
+  if (igroup == atom->firstgroup) nlocal = atom->nfirst;
+  DmpIntegrate view = integrate_view(atom, nlocal, groupbit, dtf, dtv);
+  DmpError err;
+  if (!dmp_fix_sph(which, &view, &err)) error->one(FLERR, err.text);
+}
+
+void FixSPH::setup_pre_force(int)
+{
+  if (!stationary) stage(SETUP);
+}
+
+void FixSPH::initial_integrate(int)
+{
+  stage(stationary ? STATIONARY_HALF : INITIAL);
+}
+
+void FixSPH::final_integrate()
+{
+  stage(stationary ? STATIONARY_HALF : FINAL);
+}
+
+Fix *dmp::create_fix_sph(LAMMPS *lmp, int narg, char **arg)
+{
+  return new FixSPH(lmp, narg, arg, false);
+}
+
+Fix *dmp::create_fix_sph_stationary(LAMMPS *lmp, int narg, char **arg)
+{
+  return new FixSPH(lmp, narg, arg, true);
+}

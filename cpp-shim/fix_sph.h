@@ -1,0 +1,31 @@
+// lammps-dmp: fix sph (velocity Verlet of x, v with half steps of rho and esph) and
+// fix sph/stationary (rho and esph only). Aliases: meso, meso/stationary.
+#ifndef DMP_FIX_SPH_H
+#define DMP_FIX_SPH_H
+
+#include "fix.h"
+
+namespace dmp {
+
+class FixSPH : public LAMMPS_NS::Fix {
+ public:
+  FixSPH(LAMMPS_NS::LAMMPS *lmp, int narg, char **arg, bool stationary);
+  int setmask() override;
+  void init() override;
+  void setup_pre_force(int) override;
+  void initial_integrate(int) override;
+  void final_integrate() override;
+  void reset_dt() override;
+
+ private:
+  bool stationary;
+  double dtv, dtf;
+  void stage(int which);
+};
+
+LAMMPS_NS::Fix *create_fix_sph(LAMMPS_NS::LAMMPS *lmp, int narg, char **arg);
+LAMMPS_NS::Fix *create_fix_sph_stationary(LAMMPS_NS::LAMMPS *lmp, int narg, char **arg);
+
+}    // namespace dmp
+
+#endif

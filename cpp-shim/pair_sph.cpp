@@ -1,0 +1,103 @@
+// lammps-dmp: plumbing of the SPH pair styles; the pair loops are rust/sph/loops.rs.
+#include "pair_sph.h"
+
+#include "dmp_shim.h"
+
+#include "atom.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neigh_request.h"
+#include "neighbor.h"
+
+using namespace LAMMPS_NS;
+using namespace dmp;
+
+PairSPH::PairSPH(LAMMPS *lmp, int kind_, const char *name_) :
+    Pair(lmp), core(dmp_pair_new(kind_)), kind(kind_), name(name_)
+{
+  restartinfo = 0;    // like upstream: coefficients are not stored in restart files
+  single_enable = 0;
+  if (!core) error->all(FLERR, std::string(name) + ": unknown pair kind");
+}
+
+PairSPH::~PairSPH()
+{
+  dmp_pair_free(core);
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+  }
+}
+
+void PairSPH::check(bool ok, const DmpError &err, bool all)
+{
+  if (ok) return;
+  if (all)
+    error->all(FLERR, err.text);
+  else
+    error->one(FLERR, err.text);
+}
+
+void PairSPH::allocate()
+{
+  allocated = 1;
+  int n = atom->ntypes;
+  memory->create(setflag, n + 1, n + 1, "pair:setflag");
+  for (int i = 0; i <= n; i++)
+    for (int j = 0; j <= n; j++) setflag[i][j] = 0;
+  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+}
+
+void PairSPH::settings(int narg, char **arg)
+{
+  DmpError err;
+  check(dmp_pair_settings(core, narg, arg, &err), err);
+}
+
+void PairSPH::coeff(int narg, char **arg)
+{
+  if (!allocated) allocate();
+  DmpError err;
+  check(dmp_pair_coeff(core, atom->ntypes, narg, arg, setflag[0], &err), err);
+}
+
+void PairSPH::request_list(bool full)
+{
+  int irequest = neighbor->request(this, instance_me);
+  if (full) {
+    neighbor->requests[irequest]->half = 0;
+    neighbor->requests[irequest]->full = 1;
+  }
+}
+
+void PairSPH::init_style()
+{
+  bool heat = (kind == HEATCONDUCTION);
+  require_sph_atom_style(lmp, name, !heat, kind == LJ);
+  if (!atom->mass) error->all(FLERR, std::string(name) + " requires per-type masses");
+  DmpError err;
+  check(dmp_pair_init(core, &err), err);
+  request_list(false);
+}
+
+double PairSPH::init_one(int i, int j)
+{
+  DmpError err;
+  double cut = 0.0;
+  check(dmp_pair_init_one(core, i, j, &cut, &err), err);
+  return cut;
+}
+
+void PairSPH::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  DmpAtoms a = atoms_view(atom);
+  DmpNeighList l = {list->inum, list->ilist, list->numneigh, list->firstneigh};
+  DmpVirial v = {vflag_global ? virial : nullptr, (vflag_atom && vatom) ? vatom[0] : nullptr};
+  DmpError err;
+  check(dmp_pair_compute(core, &a, &l, domain->dimension, force->newton_pair, &v, &err), err, false);
+  if (vflag_fdotr) virial_fdotr_compute();
+}

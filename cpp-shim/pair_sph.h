@@ -1,0 +1,42 @@
+// lammps-dmp: the SPH force and heat pair styles sph/taitwater, sph/taitwater/morris,
+// sph/idealgas, sph/lj and sph/heatconduction. They share all their LAMMPS plumbing, so one
+// class serves them; which physics runs is the Rust core's choice (DmpPair's kind).
+#ifndef DMP_PAIR_SPH_H
+#define DMP_PAIR_SPH_H
+
+#include "dmp_core.h"
+#include "pair.h"
+
+namespace dmp {
+
+enum PairKindCode {
+  TAITWATER = 0,
+  TAITWATER_MORRIS = 1,
+  IDEALGAS = 2,
+  LJ = 3,
+  RHOSUM = 4,
+  HEATCONDUCTION = 5
+};
+
+class PairSPH : public LAMMPS_NS::Pair {
+ public:
+  PairSPH(LAMMPS_NS::LAMMPS *lmp, int kind, const char *name);
+  ~PairSPH() override;
+  void compute(int eflag, int vflag) override;
+  void settings(int narg, char **arg) override;
+  void coeff(int narg, char **arg) override;
+  void init_style() override;
+  double init_one(int i, int j) override;
+
+ protected:
+  DmpPair *core;
+  int kind;
+  const char *name;    // "pair_style sph/..."
+  void allocate();
+  void check(bool ok, const DmpError &err, bool all = true);
+  void request_list(bool full);
+};
+
+}    // namespace dmp
+
+#endif

@@ -1,0 +1,50 @@
+// lammps-dmp: plumbing of sph/rhosum: a full neighbour list, and the new densities of the
+// owned atoms sent to their ghost copies.
+#include "pair_sph_rhosum.h"
+
+#include "dmp_shim.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "neigh_list.h"
+#include "update.h"
+
+using namespace LAMMPS_NS;
+using namespace dmp;
+
+PairSPHRhoSum::PairSPHRhoSum(LAMMPS *lmp) : PairSPH(lmp, RHOSUM, "pair_style sph/rhosum")
+{
+  comm_forward = 1;
+}
+
+void PairSPHRhoSum::init_style()
+{
+  if (!atom->rho_flag) error->all(FLERR, std::string(name) + " requires atom_style sph (or hybrid with sph): the atom style has no rho");
+  if (!atom->mass) error->all(FLERR, std::string(name) + " requires per-type masses");
+  DmpError err;
+  check(dmp_pair_init(core, &err), err);
+  request_list(true);
+}
+
+void PairSPHRhoSum::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  DmpAtoms a = atoms_view(atom);
+  DmpNeighList l = {list->inum, list->ilist, list->numneigh, list->firstneigh};
+  DmpError err;
+  int did = dmp_pair_rho_sum(core, &a, &l, domain->dimension, update->ntimestep, &err);
+  check(did >= 0, err, false);
+  if (did) comm->forward_comm_pair(this);
+}
+
+int PairSPHRhoSum::pack_forward_comm(int n, int *list, double *buf, int, int *)
+{
+  return dmp_pack_scalar(n, list, atom->rho, atom->nlocal + atom->nghost, buf);
+}
+
+void PairSPHRhoSum::unpack_forward_comm(int n, int first, double *buf)
+{
+  dmp_unpack_scalar(n, first, buf, atom->rho);
+}

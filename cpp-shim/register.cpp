@@ -1,0 +1,157 @@
+// lammps-dmp: the one registration file of the plugin library. Three ways in:
+//  - lammpsplugin_init (LAMMPS' plugin API; `plugin load`),
+//  - Input::file() interposed when the library is preloaded into the stock lmp (bin/lmp-dmp),
+//  - dmp_register(LAMMPS*) for Python and other library users.
+// All three end in the same table of styles.
+#include "atom_vec_sph.h"
+#include "compute_sph_atom.h"
+#include "dmp_shim.h"
+#include "fix_sph.h"
+#include "pair_sph.h"
+#include "pair_sph_rhosum.h"
+#include "plugin_command.h"
+
+#include "atom.h"
+#include "force.h"
+#include "input.h"
+#include "lammps.h"
+#include "lammpsplugin.h"
+#include "modify.h"
+#include "version.h"
+
+#include <dlfcn.h>
+#include <cstdio>
+#include <cstdlib>
+
+using namespace LAMMPS_NS;
+using namespace dmp;
+
+namespace {
+
+template <int KIND> Pair *create_pair(LAMMPS *lmp);
+template <> Pair *create_pair<TAITWATER>(LAMMPS *lmp) { return new PairSPH(lmp, TAITWATER, "pair_style sph/taitwater"); }
+template <> Pair *create_pair<TAITWATER_MORRIS>(LAMMPS *lmp) { return new PairSPH(lmp, TAITWATER_MORRIS, "pair_style sph/taitwater/morris"); }
+template <> Pair *create_pair<IDEALGAS>(LAMMPS *lmp) { return new PairSPH(lmp, IDEALGAS, "pair_style sph/idealgas"); }
+template <> Pair *create_pair<LJ>(LAMMPS *lmp) { return new PairSPH(lmp, LJ, "pair_style sph/lj"); }
+template <> Pair *create_pair<RHOSUM>(LAMMPS *lmp) { return new PairSPHRhoSum(lmp); }
+template <> Pair *create_pair<HEATCONDUCTION>(LAMMPS *lmp) { return new PairSPH(lmp, HEATCONDUCTION, "pair_style sph/heatconduction"); }
+
+struct PairEntry { const char *name; Force::PairCreator create; };
+const PairEntry pairs[] = {
+    {"sph/taitwater", &create_pair<TAITWATER>},
+    {"sph/taitwater/morris", &create_pair<TAITWATER_MORRIS>},
+    {"sph/idealgas", &create_pair<IDEALGAS>},
+    {"sph/lj", &create_pair<LJ>},
+    {"sph/rhosum", &create_pair<RHOSUM>},
+    {"sph/heatconduction", &create_pair<HEATCONDUCTION>},
+};
+
+// fixes and computes, each under its name and its pre-2020 `meso` alias
+struct FixEntry { const char *name, *alias; Modify::FixCreator create; };
+const FixEntry fixes[] = {
+    {"sph", "meso", &create_fix_sph},
+    {"sph/stationary", "meso/stationary", &create_fix_sph_stationary},
+};
+
+struct ComputeEntry { const char *name, *alias; Modify::ComputeCreator create; };
+const ComputeEntry computes[] = {
+    {"sph/rho/atom", "meso/rho/atom", &create_compute_sph_rho_atom},
+    {"sph/e/atom", "meso/e/atom", &create_compute_sph_e_atom},
+    {"sph/t/atom", "meso/t/atom", &create_compute_sph_t_atom},
+};
+
+const char *const atom_styles[] = {"sph", "meso"};
+
+int register_atom_styles(LAMMPS *lmp)
+{
+  for (const char *name : atom_styles) (*lmp->atom->avec_map)[name] = &create_atom_vec_sph;
+  return 2;
+}
+
+struct InputPeek : public Input {
+  static LAMMPS *lmp_of(Input *in) { return static_cast<InputPeek *>(in)->lmp; }
+};
+
+}    // namespace
+
+int dmp::register_styles(LAMMPS *lmp)
+{
+  int n = register_atom_styles(lmp);
+  for (const auto &p : pairs) (*lmp->force->pair_map)[p.name] = p.create, n++;
+  for (const auto &f : fixes) {
+    (*lmp->modify->fix_map)[f.name] = f.create;
+    (*lmp->modify->fix_map)[f.alias] = f.create;
+    n += 2;
+  }
+  for (const auto &c : computes) {
+    (*lmp->modify->compute_map)[c.name] = c.create;
+    (*lmp->modify->compute_map)[c.alias] = c.create;
+    n += 2;
+  }
+  // a LAMMPS with the PLUGIN package keeps its own plugin command
+  if (lmp->input->command_map->find("plugin") == lmp->input->command_map->end()) {
+    (*lmp->input->command_map)["plugin"] = &create_plugin_command;
+    n++;
+  }
+  return n;
+}
+
+extern "C" int dmp_shim_register(void *lmp)
+{
+  return register_styles(static_cast<LAMMPS *>(lmp));
+}
+
+extern "C" void dmp_shim_plugin_init(void *lmp_, void *handle, void *regfunc_)
+{
+  auto *lmp = static_cast<LAMMPS *>(lmp_);
+  auto regfunc = (lammpsplugin_regfunc) regfunc_;
+  lammpsplugin_t p;
+  p.version = LAMMPS_VERSION;
+  p.author = "lammps-dmp developers";
+  p.handle = handle;
+  p.style = "pair";
+  p.info = "lammps-dmp SPH pair style";
+  for (const auto &e : pairs) {
+    p.name = e.name;
+    p.creator.v1 = (lammpsplugin_factory1 *) e.create;
+    (*regfunc)(&p, lmp);
+  }
+  p.style = "fix";
+  p.info = "lammps-dmp SPH fix";
+  for (const auto &e : fixes) {
+    for (const char *name : {e.name, e.alias}) {
+      p.name = name;
+      p.creator.v2 = (lammpsplugin_factory2 *) e.create;
+      (*regfunc)(&p, lmp);
+    }
+  }
+  p.style = "compute";
+  p.info = "lammps-dmp SPH compute";
+  for (const auto &e : computes) {
+    for (const char *name : {e.name, e.alias}) {
+      p.name = name;
+      p.creator.v2 = (lammpsplugin_factory2 *) e.create;
+      (*regfunc)(&p, lmp);
+    }
+  }
+  // the plugin API of this LAMMPS version has no atom styles: enter them directly
+  register_atom_styles(lmp);
+}
+
+extern "C" void dmp_shim_input_file(void *input)
+{
+  typedef void (*InputFile)(void *);
+  static InputFile next = nullptr;
+  auto *in = static_cast<Input *>(input);
+  register_styles(InputPeek::lmp_of(in));
+  if (!next) {
+    dlerror();
+    next = (InputFile) dlsym(RTLD_NEXT, "_ZN9LAMMPS_NS5Input4fileEv");
+    if (!next) {
+      const char *why = dlerror();
+      fprintf(stderr, "lammps-dmp: cannot find LAMMPS' Input::file() behind the preload: %s\n", why ? why : "");
+      exit(1);
+    }
+  }
+  next(input);
+}

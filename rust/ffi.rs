@@ -1,0 +1,494 @@
+//! The C ABI of lammps-dmp: every `extern "C"` entry and all `unsafe` of the crate.
+//!
+//! The C++ shim (cpp-shim/) calls these once per compute/coeff/pack call with raw views of
+//! LAMMPS' arrays. Each entry turns pointers into slices (a length of 0 is an empty slice
+//! whatever the pointer: a rank with no atoms is normal), runs the safe core under
+//! `catch_unwind` so that a panic never crosses into C++, and reports failure as `false`
+//! plus a message in a `DmpError`, which the shim passes to LAMMPS' `error->all/one`.
+//! Outputs are written only on success.
+
+use std::ffi::{c_char, c_int, c_void, CStr};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use crate::args::UserError;
+use crate::integrate::{self, AtomQuantity, SphAtoms, Step};
+use crate::sph::pair::{PairKind, SphPair, VirialRequest};
+use crate::sph::{NeighborList, Particles, Rates};
+
+/// A message for LAMMPS' `ERROR:` line, NUL-terminated.
+#[repr(C)]
+pub struct DmpError {
+    pub text: [c_char; 1024],
+}
+
+/// Per-atom arrays of local + ghost atoms (`nall` = nlocal + nghost entries; vectors of 3
+/// are LAMMPS' contiguous `x[0]` blocks). Pointers a style does not read may be null.
+#[repr(C)]
+pub struct DmpAtoms {
+    pub nlocal: c_int,
+    pub nall: c_int,
+    pub x: *const f64,
+    pub vest: *const f64,
+    pub f: *mut f64,
+    pub rho: *mut f64,
+    pub drho: *mut f64,
+    pub esph: *const f64,
+    pub desph: *mut f64,
+    pub cv: *const f64,
+    pub type_: *const c_int,
+    pub tag: *const c_int,
+    /// per-type masses, ntypes + 1 entries
+    pub mass: *const f64,
+    pub ntypes: c_int,
+}
+
+/// A LAMMPS neighbour list (`inum`, `ilist`, `numneigh`, `firstneigh`).
+#[repr(C)]
+pub struct DmpNeighList {
+    pub inum: c_int,
+    pub ilist: *const c_int,
+    pub numneigh: *const c_int,
+    pub firstneigh: *const *const c_int,
+}
+
+/// Where to tally the virial; null members are not requested.
+#[repr(C)]
+pub struct DmpVirial {
+    /// 6 components
+    pub global: *mut f64,
+    /// nall × 6
+    pub per_atom: *mut f64,
+}
+
+/// Per-atom arrays of the owned atoms for the integrators. `rmass` null: per-type masses.
+#[repr(C)]
+pub struct DmpIntegrate {
+    pub nlocal: c_int,
+    pub groupbit: c_int,
+    pub mask: *const c_int,
+    pub x: *mut f64,
+    pub v: *mut f64,
+    pub f: *const f64,
+    pub vest: *mut f64,
+    pub rho: *mut f64,
+    pub drho: *const f64,
+    pub esph: *mut f64,
+    pub desph: *const f64,
+    pub type_: *const c_int,
+    pub mass: *const f64,
+    pub ntypes: c_int,
+    pub rmass: *const f64,
+    pub dtf: f64,
+    pub dtv: f64,
+}
+
+/// An SPH pair style instance, owned by its C++ `Pair`.
+pub struct DmpPair(SphPair);
+
+// ---------------------------------------------------------------------------------------
+// boundary helpers
+
+fn write_error(err: *mut DmpError, msg: &str) {
+    if err.is_null() {
+        return;
+    }
+    // SAFETY: the caller passes a valid DmpError.
+    let buf = unsafe { &mut (*err).text };
+    let bytes = msg.as_bytes();
+    let n = bytes.len().min(buf.len() - 1);
+    for (d, s) in buf.iter_mut().zip(&bytes[..n]) {
+        *d = *s as c_char;
+    }
+    buf[n] = 0;
+}
+
+fn panic_text(p: Box<dyn std::any::Any + Send>) -> String {
+    if let Some(s) = p.downcast_ref::<&str>() {
+        s.to_string()
+    } else if let Some(s) = p.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic".into()
+    }
+}
+
+/// Run `f`, turning an error or a panic into `false` and a message.
+fn guard(err: *mut DmpError, f: impl FnOnce() -> Result<(), UserError>) -> bool {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(Ok(())) => true,
+        Ok(Err(e)) => {
+            write_error(err, &e.0);
+            false
+        }
+        Err(p) => {
+            write_error(err, &format!("lammps-dmp internal error (Rust panic): {}", panic_text(p)));
+            false
+        }
+    }
+}
+
+/// A slice over `n` elements at `p`; empty when `n` is 0 or `p` is null.
+fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
+    if n == 0 || p.is_null() {
+        &[]
+    } else {
+        // SAFETY: the shim passes arrays of at least n elements that outlive the call.
+        unsafe { std::slice::from_raw_parts(p, n) }
+    }
+}
+
+fn slice_mut<'a, T>(p: *mut T, n: usize) -> &'a mut [T] {
+    if n == 0 || p.is_null() {
+        &mut []
+    } else {
+        // SAFETY: as `slice`, and the arrays are not aliased by other slices of the call.
+        unsafe { std::slice::from_raw_parts_mut(p, n) }
+    }
+}
+
+fn vec3<'a>(p: *const f64, n: usize) -> &'a [[f64; 3]] {
+    slice(p as *const [f64; 3], n)
+}
+
+fn vec3_mut<'a>(p: *mut f64, n: usize) -> &'a mut [[f64; 3]] {
+    slice_mut(p as *mut [f64; 3], n)
+}
+
+fn words<'a>(narg: c_int, arg: *const *const c_char) -> Result<Vec<&'a str>, UserError> {
+    slice(arg, narg.max(0) as usize)
+        .iter()
+        .map(|&p| {
+            if p.is_null() {
+                return Err(UserError("lammps-dmp: null argument".into()));
+            }
+            // SAFETY: LAMMPS passes NUL-terminated argument strings.
+            unsafe { CStr::from_ptr(p) }
+                .to_str()
+                .map_err(|_| UserError("lammps-dmp: argument is not valid UTF-8".into()))
+        })
+        .collect()
+}
+
+struct RawList<'a> {
+    ilist: &'a [c_int],
+    numneigh: *const c_int,
+    firstneigh: *const *const c_int,
+    nall: usize,
+}
+
+impl NeighborList for RawList<'_> {
+    fn len(&self) -> usize {
+        self.ilist.len()
+    }
+    fn atom(&self, ii: usize) -> usize {
+        let i = self.ilist[ii] as usize;
+        assert!(i < self.nall, "neighbour list atom {i} beyond nall {}", self.nall);
+        i
+    }
+    fn neighbors(&self, i: usize) -> &[i32] {
+        // SAFETY: numneigh/firstneigh are indexed by the atoms of ilist, checked < nall.
+        unsafe {
+            let n = *self.numneigh.add(i);
+            slice(*self.firstneigh.add(i), n.max(0) as usize)
+        }
+    }
+}
+
+fn raw_list<'a>(l: &'a DmpNeighList, nall: usize) -> RawList<'a> {
+    let ilist = slice(l.ilist, l.inum.max(0) as usize);
+    RawList { ilist, numneigh: l.numneigh, firstneigh: l.firstneigh, nall }
+}
+
+fn particles<'a>(a: &'a DmpAtoms) -> Particles<'a> {
+    let nall = a.nall.max(0) as usize;
+    Particles {
+        nlocal: a.nlocal.max(0) as usize,
+        x: vec3(a.x, nall),
+        v: vec3(a.vest, nall),
+        rho: slice(a.rho, nall),
+        esph: slice(a.esph, nall),
+        cv: slice(a.cv, nall),
+        typ: slice(a.type_, nall),
+        tag: slice(a.tag, nall),
+        mass: slice(a.mass, a.ntypes.max(0) as usize + 1),
+    }
+}
+
+fn pair_ref<'a>(p: *mut DmpPair) -> Result<&'a mut SphPair, UserError> {
+    if p.is_null() {
+        return Err(UserError("lammps-dmp: pair style used before it was created".into()));
+    }
+    // SAFETY: p came from dmp_pair_new and is owned by one C++ Pair.
+    Ok(unsafe { &mut (*p).0 })
+}
+
+// ---------------------------------------------------------------------------------------
+// SPH pair styles
+
+/// Create a pair style: kind 0 sph/taitwater, 1 sph/taitwater/morris, 2 sph/idealgas,
+/// 3 sph/lj, 4 sph/rhosum, 5 sph/heatconduction. Null for an unknown kind.
+#[no_mangle]
+pub extern "C" fn dmp_pair_new(kind: c_int) -> *mut DmpPair {
+    let Some(&k) = usize::try_from(kind).ok().and_then(|k| PairKind::ALL.get(k)) else {
+        return std::ptr::null_mut();
+    };
+    Box::into_raw(Box::new(DmpPair(SphPair::new(k))))
+}
+
+#[no_mangle]
+pub extern "C" fn dmp_pair_free(p: *mut DmpPair) {
+    if !p.is_null() {
+        // SAFETY: p came from dmp_pair_new and is freed once, by its owner.
+        drop(unsafe { Box::from_raw(p) });
+    }
+}
+
+#[no_mangle]
+pub extern "C" fn dmp_pair_settings(p: *mut DmpPair, narg: c_int, arg: *const *const c_char, err: *mut DmpError) -> bool {
+    guard(err, || pair_ref(p)?.settings(&words(narg, arg)?))
+}
+
+/// `setflag`: LAMMPS' (ntypes+1)² block, marked for the pairs this line sets.
+#[no_mangle]
+pub extern "C" fn dmp_pair_coeff(
+    p: *mut DmpPair,
+    ntypes: c_int,
+    narg: c_int,
+    arg: *const *const c_char,
+    setflag: *mut c_int,
+    err: *mut DmpError,
+) -> bool {
+    guard(err, || {
+        let n = ntypes.max(0) as usize;
+        let flags = slice_mut(setflag, (n + 1) * (n + 1));
+        pair_ref(p)?.coeff(n, &words(narg, arg)?, flags)
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn dmp_pair_init(p: *mut DmpPair, err: *mut DmpError) -> bool {
+    guard(err, || pair_ref(p)?.init())
+}
+
+#[no_mangle]
+pub extern "C" fn dmp_pair_init_one(p: *mut DmpPair, i: c_int, j: c_int, cut: *mut f64, err: *mut DmpError) -> bool {
+    guard(err, || {
+        let c = pair_ref(p)?.init_one(i.max(0) as usize, j.max(0) as usize)?;
+        // SAFETY: cut points to one double of the caller's.
+        unsafe { *cut = c };
+        Ok(())
+    })
+}
+
+/// One force evaluation; `dimension` 2 or 3, `newton` LAMMPS' newton_pair.
+#[no_mangle]
+pub extern "C" fn dmp_pair_compute(
+    p: *mut DmpPair,
+    atoms: *const DmpAtoms,
+    list: *const DmpNeighList,
+    dimension: c_int,
+    newton: c_int,
+    virial: *const DmpVirial,
+    err: *mut DmpError,
+) -> bool {
+    guard(err, || {
+        let pair = pair_ref(p)?;
+        // SAFETY: the shim passes valid structs for the duration of the call.
+        let (a, l) = unsafe { (&*atoms, &*list) };
+        let nall = a.nall.max(0) as usize;
+        let parts = particles(a);
+        let mut out = Rates {
+            f: vec3_mut(a.f, nall),
+            drho: slice_mut(a.drho, nall),
+            desph: slice_mut(a.desph, nall),
+        };
+        let mut req = VirialRequest::default();
+        if !virial.is_null() {
+            // SAFETY: as above.
+            let v = unsafe { &*virial };
+            if !v.global.is_null() {
+                // SAFETY: global points to 6 doubles.
+                req.global = Some(unsafe { &mut *(v.global as *mut [f64; 6]) });
+            }
+            if !v.per_atom.is_null() {
+                req.per_atom = Some(slice_mut(v.per_atom as *mut [f64; 6], nall));
+            }
+        }
+        pair.compute(&parts, &mut out, &raw_list(l, nall), dimension == 3, newton != 0, req)
+    })
+}
+
+/// `sph/rhosum`: 1 if the density of the owned atoms was recomputed, 0 if not, -1 on error.
+#[no_mangle]
+pub extern "C" fn dmp_pair_rho_sum(
+    p: *mut DmpPair,
+    atoms: *const DmpAtoms,
+    list: *const DmpNeighList,
+    dimension: c_int,
+    ntimestep: i64,
+    err: *mut DmpError,
+) -> c_int {
+    let mut did = false;
+    let ok = guard(err, || {
+        let pair = pair_ref(p)?;
+        // SAFETY: the shim passes valid structs for the duration of the call.
+        let (a, l) = unsafe { (&*atoms, &*list) };
+        let nall = a.nall.max(0) as usize;
+        let x = vec3(a.x, nall);
+        let typ = slice(a.type_, nall);
+        let mass = slice(a.mass, a.ntypes.max(0) as usize + 1);
+        let rho = slice_mut(a.rho, nall);
+        did = pair.rho_sum(x, typ, mass, rho, &raw_list(l, nall), dimension == 3, ntimestep);
+        Ok(())
+    });
+    if !ok {
+        -1
+    } else {
+        did as c_int
+    }
+}
+
+/// Gather `src[list[k]]` into `buf` (forward communication of a per-atom scalar).
+#[no_mangle]
+pub extern "C" fn dmp_pack_scalar(n: c_int, list: *const c_int, src: *const f64, nall: c_int, buf: *mut f64) -> c_int {
+    let idx = slice(list, n.max(0) as usize);
+    let src = slice(src, nall.max(0) as usize);
+    let out = slice_mut(buf, idx.len());
+    let ok = catch_unwind(AssertUnwindSafe(|| {
+        for (o, &i) in out.iter_mut().zip(idx) {
+            *o = src[i as usize];
+        }
+    }));
+    if ok.is_ok() {
+        idx.len() as c_int
+    } else {
+        -1
+    }
+}
+
+/// Scatter `buf` into `dst[first..first+n]`.
+#[no_mangle]
+pub extern "C" fn dmp_unpack_scalar(n: c_int, first: c_int, buf: *const f64, dst: *mut f64) {
+    let n = n.max(0) as usize;
+    let first = first.max(0) as usize;
+    let src = slice(buf, n);
+    if n == 0 || dst.is_null() {
+        return;
+    }
+    // SAFETY: dst has at least first + n elements (LAMMPS' ghost range).
+    let out = unsafe { std::slice::from_raw_parts_mut(dst.add(first), n) };
+    out.copy_from_slice(src);
+}
+
+// ---------------------------------------------------------------------------------------
+// fix sph, fix sph/stationary, compute sph/*/atom
+
+fn sph_atoms<'a>(a: &'a DmpIntegrate) -> SphAtoms<'a> {
+    let n = a.nlocal.max(0) as usize;
+    SphAtoms {
+        mask: slice(a.mask, n),
+        x: vec3_mut(a.x, n),
+        v: vec3_mut(a.v, n),
+        f: vec3(a.f, n),
+        vest: vec3_mut(a.vest, n),
+        rho: slice_mut(a.rho, n),
+        drho: slice(a.drho, n),
+        esph: slice_mut(a.esph, n),
+        desph: slice(a.desph, n),
+        typ: slice(a.type_, n),
+        mass: slice(a.mass, a.ntypes.max(0) as usize + 1),
+        rmass: slice(a.rmass, n),
+    }
+}
+
+/// Integrator stages: 0 setup (v_est = v), 1 initial, 2 final (fix sph);
+/// 3 half step of E and ρ (fix sph/stationary, both stages).
+#[no_mangle]
+pub extern "C" fn dmp_fix_sph(stage: c_int, a: *const DmpIntegrate, err: *mut DmpError) -> bool {
+    guard(err, || {
+        // SAFETY: the shim passes a valid struct for the duration of the call.
+        let a = unsafe { &*a };
+        let mut atoms = sph_atoms(a);
+        let s = Step { dtf: a.dtf, dtv: a.dtv };
+        match stage {
+            0 => integrate::sph_setup(&mut atoms, a.groupbit),
+            1 => integrate::sph_initial(&mut atoms, a.groupbit, s),
+            2 => integrate::sph_final(&mut atoms, a.groupbit, s),
+            3 => integrate::stationary_half(&mut atoms, a.groupbit, s),
+            _ => return Err(UserError(format!("lammps-dmp: unknown integrator stage {stage}"))),
+        }
+        Ok(())
+    })
+}
+
+/// Per-atom quantity of `compute sph/rho/atom` (0), `sph/e/atom` (1), `sph/t/atom` (2).
+#[no_mangle]
+pub extern "C" fn dmp_compute_sph_atom(
+    which: c_int,
+    nlocal: c_int,
+    mask: *const c_int,
+    groupbit: c_int,
+    rho: *const f64,
+    esph: *const f64,
+    cv: *const f64,
+    out: *mut f64,
+    err: *mut DmpError,
+) -> bool {
+    guard(err, || {
+        let n = nlocal.max(0) as usize;
+        let q = match which {
+            0 => AtomQuantity::Density,
+            1 => AtomQuantity::Energy,
+            2 => AtomQuantity::Temperature,
+            _ => return Err(UserError(format!("lammps-dmp: unknown per-atom quantity {which}"))),
+        };
+        let (rho, esph, cv) = (slice(rho, n), slice(esph, n), slice(cv, n));
+        let missing = |s: &[f64]| n > 0 && s.is_empty();
+        let absent = match q {
+            AtomQuantity::Density => missing(rho),
+            AtomQuantity::Energy => missing(esph),
+            AtomQuantity::Temperature => missing(esph) || missing(cv),
+        };
+        if absent {
+            return Err(UserError("lammps-dmp: the atom style lacks the SPH per-atom arrays".into()));
+        }
+        integrate::atom_quantity(q, slice(mask, n), groupbit, rho, esph, cv, slice_mut(out, n));
+        Ok(())
+    })
+}
+
+// ---------------------------------------------------------------------------------------
+// entry points into LAMMPS (implemented by the shim; exported from here because a cdylib
+// exports only Rust's symbols)
+
+extern "C" {
+    fn dmp_shim_plugin_init(lmp: *mut c_void, handle: *mut c_void, regfunc: *mut c_void);
+    fn dmp_shim_input_file(input: *mut c_void);
+    fn dmp_shim_register(lmp: *mut c_void) -> c_int;
+}
+
+/// The LAMMPS plugin entry point (`plugin load`).
+#[no_mangle]
+pub extern "C" fn lammpsplugin_init(lmp: *mut c_void, handle: *mut c_void, regfunc: *mut c_void) {
+    // SAFETY: LAMMPS' plugin loader passes its LAMMPS*, the dlopen handle and its regfunc.
+    unsafe { dmp_shim_plugin_init(lmp, handle, regfunc) }
+}
+
+/// Interposes `LAMMPS_NS::Input::file()` when preloaded into the stock `lmp` (bin/lmp-dmp):
+/// registers every style of the package, then runs the real input loop.
+#[export_name = "_ZN9LAMMPS_NS5Input4fileEv"]
+pub extern "C" fn dmp_input_file_interposer(input: *mut c_void) {
+    // SAFETY: called by lmp's main() as Input::file() on a valid Input*.
+    unsafe { dmp_shim_input_file(input) }
+}
+
+/// Make every style of the package available in a LAMMPS instance (a `LAMMPS*`, e.g. the
+/// `lmp` handle of Python's `lammps.lammps()`). Returns the number of styles registered.
+#[no_mangle]
+pub extern "C" fn dmp_register(lmp: *mut c_void) -> c_int {
+    if lmp.is_null() {
+        return -1;
+    }
+    // SAFETY: lmp is a live LAMMPS instance.
+    unsafe { dmp_shim_register(lmp) }
+}

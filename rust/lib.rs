@@ -1,0 +1,15 @@
+//! lammps-dmp: smoothed particle hydrodynamics and discrete-multiphysics styles for a stock
+//! Debian LAMMPS, loaded as a plugin.
+//!
+//! The physics lives in safe Rust modules that know nothing about LAMMPS' memory layout:
+//! [`sph`] (kernels, equations of state, the pair loops), [`integrate`] (the `fix sph`
+//! integrators), [`args`] (argument parsing with LAMMPS-style error messages).
+//! [`ffi`] is the one thin module that holds every `extern "C"` entry and all `unsafe`:
+//! it turns LAMMPS' raw arrays into slices and results into status codes.
+
+pub mod args;
+pub mod integrate;
+pub mod sph;
+pub mod tally;
+
+pub mod ffi;

@@ -1,0 +1,63 @@
+//! Smoothed particle hydrodynamics: kernels, equations of state, and the pair loops of the
+//! SPH pair styles (`sph/taitwater`, `sph/taitwater/morris`, `sph/idealgas`, `sph/lj`,
+//! `sph/rhosum`, `sph/heatconduction`), with their coefficients.
+
+pub mod eos;
+pub mod kernel;
+pub mod loops;
+pub mod pair;
+
+/// LAMMPS keeps special-bond flags in the top two bits of a neighbour index.
+pub const NEIGHMASK: i32 = 0x3FFF_FFFF;
+
+/// A LAMMPS neighbour list: `len()` owned atoms, each with its neighbours (indices into the
+/// local + ghost arrays, possibly carrying special-bond bits).
+pub trait NeighborList {
+    fn len(&self) -> usize;
+    fn atom(&self, ii: usize) -> usize;
+    fn neighbors(&self, i: usize) -> &[i32];
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// A neighbour list held in Rust vectors (tests, and callers that build their own lists).
+pub struct OwnedList {
+    pub atoms: Vec<usize>,
+    pub neigh: Vec<Vec<i32>>,
+}
+
+impl NeighborList for OwnedList {
+    fn len(&self) -> usize {
+        self.atoms.len()
+    }
+    fn atom(&self, ii: usize) -> usize {
+        self.atoms[ii]
+    }
+    fn neighbors(&self, i: usize) -> &[i32] {
+        &self.neigh[i]
+    }
+}
+
+/// Per-atom SPH state of local and ghost atoms, read by the pair loops.
+/// Slices may be empty for fields a style does not read.
+pub struct Particles<'a> {
+    pub nlocal: usize,
+    pub x: &'a [[f64; 3]],
+    /// extrapolated velocities `vest`
+    pub v: &'a [[f64; 3]],
+    pub rho: &'a [f64],
+    pub esph: &'a [f64],
+    pub cv: &'a [f64],
+    pub typ: &'a [i32],
+    pub tag: &'a [i32],
+    /// per-type masses, index 0 unused
+    pub mass: &'a [f64],
+}
+
+/// What the pair loops add to: forces and the rates of density and internal energy.
+pub struct Rates<'a> {
+    pub f: &'a mut [[f64; 3]],
+    pub drho: &'a mut [f64],
+    pub desph: &'a mut [f64],
+}

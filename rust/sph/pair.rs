@@ -1,0 +1,373 @@
+//! The SPH pair styles: their coefficients (`pair_style`/`pair_coeff` arguments, checked),
+//! and one `compute` that picks the monomorphized loop for the scene.
+
+use super::eos::{ideal_gas_state, lennard_jones_state, tait_b, tait_p_over_rho2};
+use super::kernel::{D2, D3};
+use super::loops::{self, PairTables};
+use super::{NeighborList, Particles, Rates};
+use crate::args::{Args, Bound, Result, UserError};
+use crate::tally::{NoTally, VirialTally};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PairKind {
+    TaitWater,
+    TaitWaterMorris,
+    IdealGas,
+    Lj,
+    RhoSum,
+    HeatConduction,
+}
+
+impl PairKind {
+    pub const ALL: [PairKind; 6] = [
+        PairKind::TaitWater,
+        PairKind::TaitWaterMorris,
+        PairKind::IdealGas,
+        PairKind::Lj,
+        PairKind::RhoSum,
+        PairKind::HeatConduction,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            PairKind::TaitWater => "sph/taitwater",
+            PairKind::TaitWaterMorris => "sph/taitwater/morris",
+            PairKind::IdealGas => "sph/idealgas",
+            PairKind::Lj => "sph/lj",
+            PairKind::RhoSum => "sph/rhosum",
+            PairKind::HeatConduction => "sph/heatconduction",
+        }
+    }
+
+    fn label(self) -> String {
+        format!("pair_style {}", self.name())
+    }
+
+    /// The `pair_coeff` syntax after the two type ranges.
+    fn coeff_names(self) -> &'static [&'static str] {
+        match self {
+            PairKind::TaitWater | PairKind::TaitWaterMorris => &["I", "J", "rho0", "c0", "viscosity", "h"],
+            PairKind::IdealGas | PairKind::Lj => &["I", "J", "viscosity", "h"],
+            PairKind::RhoSum => &["I", "J", "h"],
+            PairKind::HeatConduction => &["I", "J", "D", "h"],
+        }
+    }
+
+    fn has_per_type_eos(self) -> bool {
+        matches!(self, PairKind::TaitWater | PairKind::TaitWaterMorris)
+    }
+}
+
+/// What a compute is asked to tally besides forces.
+#[derive(Default)]
+pub struct VirialRequest<'a> {
+    pub global: Option<&'a mut [f64; 6]>,
+    pub per_atom: Option<&'a mut [[f64; 6]]>,
+}
+
+/// One instance of an SPH pair style.
+pub struct SphPair {
+    kind: PairKind,
+    /// number of atom types; 0 until the first `pair_coeff`
+    n: usize,
+    set: Vec<bool>,
+    cut: Vec<f64>,
+    cutsq: Vec<f64>,
+    param: Vec<f64>,
+    // per-type Tait parameters, set by the I range of `pair_coeff`
+    rho0: Vec<f64>,
+    c0: Vec<f64>,
+    b: Vec<f64>,
+    per_type: Vec<bool>,
+    /// types that appear in a set pair (after `init`)
+    active: Vec<bool>,
+    /// `sph/rhosum`: recompute density every `nstep` steps (0: never)
+    nstep: i64,
+    /// per-atom (P/ρ², c), refilled every compute
+    state: Vec<[f64; 2]>,
+}
+
+impl SphPair {
+    pub fn new(kind: PairKind) -> Self {
+        SphPair {
+            kind,
+            n: 0,
+            set: Vec::new(),
+            cut: Vec::new(),
+            cutsq: Vec::new(),
+            param: Vec::new(),
+            rho0: Vec::new(),
+            c0: Vec::new(),
+            b: Vec::new(),
+            per_type: Vec::new(),
+            active: Vec::new(),
+            nstep: 0,
+            state: Vec::new(),
+        }
+    }
+
+    pub fn kind(&self) -> PairKind {
+        self.kind
+    }
+
+    fn idx(&self, i: usize, j: usize) -> usize {
+        i * (self.n + 1) + j
+    }
+
+    /// `pair_style <name> args...`
+    pub fn settings(&mut self, words: &[&str]) -> Result<()> {
+        let label = self.kind.label();
+        let a = Args::new(&label, "pair_style", words);
+        match self.kind {
+            PairKind::RhoSum => {
+                a.expect_count(&["nstep"])?;
+                self.nstep = a.integer(0, "nstep", 0)?;
+            }
+            _ => a.expect_count(&[])?,
+        }
+        Ok(())
+    }
+
+    fn allocate(&mut self, ntypes: usize) {
+        let n2 = (ntypes + 1) * (ntypes + 1);
+        self.n = ntypes;
+        self.set = vec![false; n2];
+        self.cut = vec![0.0; n2];
+        self.cutsq = vec![0.0; n2];
+        self.param = vec![0.0; n2];
+        self.rho0 = vec![0.0; ntypes + 1];
+        self.c0 = vec![0.0; ntypes + 1];
+        self.b = vec![0.0; ntypes + 1];
+        self.per_type = vec![false; ntypes + 1];
+        self.active = vec![false; ntypes + 1];
+    }
+
+    /// `pair_coeff I J args...`; marks the pairs it sets in `setflag` ((ntypes+1)², row-major).
+    pub fn coeff(&mut self, ntypes: usize, words: &[&str], setflag: &mut [i32]) -> Result<()> {
+        let label = self.kind.label();
+        let a = Args::new(&label, "pair_coeff", words);
+        a.expect_count(self.kind.coeff_names())?;
+        if self.n == 0 {
+            self.allocate(ntypes);
+        }
+        let (ilo, ihi) = a.type_range(0, "I", self.n)?;
+        let (jlo, jhi) = a.type_range(1, "J", self.n)?;
+        let last = words.len() - 1;
+        let h = a.real(last, "h", Bound::Positive)?;
+        let (param, tait) = match self.kind {
+            PairKind::TaitWater | PairKind::TaitWaterMorris => {
+                let rho0 = a.real(2, "rho0", Bound::Positive)?;
+                let c0 = a.real(3, "c0", Bound::NonNegative)?;
+                let visc = a.real(4, "viscosity", Bound::NonNegative)?;
+                (visc, Some((rho0, c0)))
+            }
+            PairKind::IdealGas | PairKind::Lj => (a.real(2, "viscosity", Bound::NonNegative)?, None),
+            PairKind::HeatConduction => (a.real(2, "D", Bound::NonNegative)?, None),
+            PairKind::RhoSum => (0.0, None),
+        };
+        let mut count = 0;
+        for i in ilo..=ihi {
+            if let Some((rho0, c0)) = tait {
+                self.rho0[i] = rho0;
+                self.c0[i] = c0;
+                self.b[i] = tait_b(rho0, c0);
+                self.per_type[i] = true;
+            }
+            for j in jlo.max(i)..=jhi {
+                let k = self.idx(i, j);
+                self.cut[k] = h;
+                self.param[k] = param;
+                self.set[k] = true;
+                if let Some(s) = setflag.get_mut(k) {
+                    *s = 1;
+                }
+                count += 1;
+            }
+        }
+        if count == 0 {
+            return Err(a.error(format!(
+                "pair_coeff {} {} sets no type pair (I must not exceed J)",
+                words[0], words[1]
+            )));
+        }
+        Ok(())
+    }
+
+    /// Checks that can only be made once all coefficients are in (from `init_style`):
+    /// mirrors the tables and finds the types this style acts on.
+    pub fn init(&mut self) -> Result<()> {
+        let label = self.kind.label();
+        if self.n == 0 {
+            return Err(UserError(format!("{label}: no pair_coeff given")));
+        }
+        self.active.iter_mut().for_each(|a| *a = false);
+        for i in 1..=self.n {
+            for j in i..=self.n {
+                let k = self.idx(i, j);
+                if !self.set[k] {
+                    continue;
+                }
+                self.active[i] = true;
+                self.active[j] = true;
+                let m = self.idx(j, i);
+                self.cut[m] = self.cut[k];
+                self.param[m] = self.param[k];
+                self.cutsq[k] = self.cut[k] * self.cut[k];
+                self.cutsq[m] = self.cutsq[k];
+                if self.kind.has_per_type_eos() {
+                    for t in [i, j] {
+                        if !self.per_type[t] {
+                            return Err(UserError(format!(
+                                "{label}: types {i} and {j} interact, but type {t} has no rho0 and c0 \
+                                 (give a pair_coeff whose I range includes {t})"
+                            )));
+                        }
+                    }
+                }
+                if self.kind == PairKind::RhoSum {
+                    for t in [i, j] {
+                        if !self.set[self.idx(t, t)] {
+                            return Err(UserError(format!(
+                                "{label}: types {i} and {j} interact, but pair_coeff {t} {t} is not set \
+                                 (the self-density of type {t} uses its h)"
+                            )));
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The cutoff of a type pair, for LAMMPS' `init_one`.
+    pub fn init_one(&self, i: usize, j: usize) -> Result<f64> {
+        let (a, b) = if i <= j { (i, j) } else { (j, i) };
+        if self.n == 0 || b > self.n || !self.set[self.idx(a, b)] {
+            return Err(UserError(format!(
+                "{}: pair coefficients for types {a} {b} are not set",
+                self.kind.label()
+            )));
+        }
+        Ok(self.cut[self.idx(a, b)])
+    }
+
+    fn tables(&self) -> PairTables<'_> {
+        PairTables { n1: self.n + 1, cut: &self.cut, cutsq: &self.cutsq, param: &self.param }
+    }
+
+    /// Fill the per-atom (P/ρ², c) of the style's equation of state, and reject an owned atom
+    /// whose state is not finite before it can spread.
+    fn fill_state(&mut self, p: &Particles) -> Result<()> {
+        let nall = p.x.len();
+        self.state.resize(nall, [0.0; 2]);
+        for k in 0..nall {
+            let t = p.typ[k] as usize;
+            if !self.active.get(t).copied().unwrap_or(false) {
+                self.state[k] = [f64::NAN; 2];
+                continue;
+            }
+            let s = match self.kind {
+                PairKind::TaitWater | PairKind::TaitWaterMorris => {
+                    [tait_p_over_rho2(p.rho[k], self.rho0[t], self.b[t]), self.c0[t]]
+                }
+                PairKind::IdealGas => {
+                    let (f, c) = ideal_gas_state(p.rho[k], p.esph[k], p.mass[t]);
+                    [f, c]
+                }
+                PairKind::Lj => {
+                    let (pr, c) = lennard_jones_state(p.rho[k], p.esph[k] / p.cv[k]);
+                    [pr / (p.rho[k] * p.rho[k]), c]
+                }
+                PairKind::RhoSum | PairKind::HeatConduction => [0.0; 2],
+            };
+            if k < p.nlocal && !(s[0].is_finite() && s[1].is_finite()) {
+                return Err(UserError(format!(
+                    "{}: atom {} has a state its equation of state cannot represent \
+                     (rho = {}, esph = {}{}): P/rho^2 = {}, c = {}",
+                    self.kind.label(),
+                    p.tag.get(k).copied().unwrap_or(-1),
+                    p.rho[k],
+                    p.esph[k],
+                    if self.kind == PairKind::Lj { format!(", cv = {}", p.cv[k]) } else { String::new() },
+                    s[0],
+                    s[1]
+                )));
+            }
+            self.state[k] = s;
+        }
+        Ok(())
+    }
+
+    /// One force evaluation of a force or heat style (not `sph/rhosum`, see [`Self::rho_sum`]).
+    pub fn compute<L: NeighborList>(
+        &mut self,
+        p: &Particles,
+        out: &mut Rates,
+        list: &L,
+        three_d: bool,
+        newton: bool,
+        virial: VirialRequest,
+    ) -> Result<()> {
+        if self.kind == PairKind::HeatConduction {
+            let tab = self.tables();
+            if three_d {
+                loops::heat_conduction::<D3, L>(tab, p, out.desph, list, newton);
+            } else {
+                loops::heat_conduction::<D2, L>(tab, p, out.desph, list, newton);
+            }
+            return Ok(());
+        }
+        if self.kind == PairKind::RhoSum {
+            return Err(UserError("sph/rhosum computes density, not forces".into()));
+        }
+        self.fill_state(p)?;
+        let tab = PairTables { n1: self.n + 1, cut: &self.cut, cutsq: &self.cutsq, param: &self.param };
+        let state = &self.state[..];
+        let want_virial = virial.global.is_some() || virial.per_atom.is_some();
+        let mut vt = VirialTally { nlocal: p.nlocal, newton, global: virial.global, per_atom: virial.per_atom };
+        macro_rules! run {
+            ($loop:ident, $($lrc:tt)?) => {
+                match (three_d, want_virial) {
+                    (true, true) => loops::$loop::<D3, _, L $(, $lrc)?>(tab, state, p, out, list, newton, &mut vt),
+                    (true, false) => loops::$loop::<D3, _, L $(, $lrc)?>(tab, state, p, out, list, newton, &mut NoTally),
+                    (false, true) => loops::$loop::<D2, _, L $(, $lrc)?>(tab, state, p, out, list, newton, &mut vt),
+                    (false, false) => loops::$loop::<D2, _, L $(, $lrc)?>(tab, state, p, out, list, newton, &mut NoTally),
+                }
+            };
+        }
+        match self.kind {
+            PairKind::TaitWater | PairKind::IdealGas => run!(monaghan, false),
+            PairKind::Lj => run!(monaghan, true),
+            PairKind::TaitWaterMorris => run!(morris,),
+            PairKind::RhoSum | PairKind::HeatConduction => unreachable!(),
+        }
+        Ok(())
+    }
+
+    /// `sph/rhosum`: recompute the density of the owned atoms when `ntimestep` is a multiple
+    /// of nstep. Returns whether it did (the caller then updates the ghosts).
+    pub fn rho_sum<L: NeighborList>(
+        &self,
+        x: &[[f64; 3]],
+        typ: &[i32],
+        mass: &[f64],
+        rho: &mut [f64],
+        list: &L,
+        three_d: bool,
+        ntimestep: i64,
+    ) -> bool {
+        if self.nstep == 0 || ntimestep % self.nstep != 0 {
+            return false;
+        }
+        let tab = self.tables();
+        if three_d {
+            loops::rho_sum::<D3, L>(tab, x, typ, mass, rho, list);
+        } else {
+            loops::rho_sum::<D2, L>(tab, x, typ, mass, rho, list);
+        }
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,94 @@
+//! Virial tallies of pair forces, with LAMMPS' `Pair::ev_tally` bookkeeping for styles that
+//! tally no pair energy (all SPH styles): global virial and per-atom virial, newton on or off.
+//! Chosen once per compute: a scene that asks for no virial pays nothing per pair.
+
+pub trait Tally {
+    /// Tally a central pair force `fpair·Δx` between i and j.
+    fn pair(&mut self, i: usize, j: usize, fpair: f64, del: [f64; 3]);
+}
+
+/// No virial requested (or computed by LAMMPS from f·r after the loop).
+pub struct NoTally;
+
+impl Tally for NoTally {
+    #[inline(always)]
+    fn pair(&mut self, _i: usize, _j: usize, _fpair: f64, _del: [f64; 3]) {}
+}
+
+pub struct VirialTally<'a> {
+    pub nlocal: usize,
+    pub newton: bool,
+    pub global: Option<&'a mut [f64; 6]>,
+    pub per_atom: Option<&'a mut [[f64; 6]]>,
+}
+
+impl Tally for VirialTally<'_> {
+    #[inline]
+    fn pair(&mut self, i: usize, j: usize, fpair: f64, del: [f64; 3]) {
+        let [dx, dy, dz] = del;
+        let v = [
+            dx * dx * fpair,
+            dy * dy * fpair,
+            dz * dz * fpair,
+            dx * dy * fpair,
+            dx * dz * fpair,
+            dy * dz * fpair,
+        ];
+        if let Some(g) = self.global.as_deref_mut() {
+            if self.newton {
+                for k in 0..6 {
+                    g[k] += v[k];
+                }
+            } else {
+                if i < self.nlocal {
+                    for k in 0..6 {
+                        g[k] += 0.5 * v[k];
+                    }
+                }
+                if j < self.nlocal {
+                    for k in 0..6 {
+                        g[k] += 0.5 * v[k];
+                    }
+                }
+            }
+        }
+        if let Some(a) = self.per_atom.as_deref_mut() {
+            if self.newton || i < self.nlocal {
+                for k in 0..6 {
+                    a[i][k] += 0.5 * v[k];
+                }
+            }
+            if self.newton || j < self.nlocal {
+                for k in 0..6 {
+                    a[j][k] += 0.5 * v[k];
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn newton_off_counts_ghost_pairs_half() {
+        let mut g = [0.0; 6];
+        let mut t = VirialTally { nlocal: 1, newton: false, global: Some(&mut g), per_atom: None };
+        t.pair(0, 1, 2.0, [1.0, 0.0, 0.0]); // j is a ghost
+        assert_eq!(g[0], 1.0);
+        let mut g = [0.0; 6];
+        let mut t = VirialTally { nlocal: 2, newton: true, global: Some(&mut g), per_atom: None };
+        t.pair(0, 1, 2.0, [1.0, 1.0, 0.0]);
+        assert_eq!(g, [2.0, 2.0, 0.0, 2.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn per_atom_virial_splits_evenly() {
+        let mut a = [[0.0; 6]; 2];
+        let mut t = VirialTally { nlocal: 2, newton: true, global: None, per_atom: Some(&mut a) };
+        t.pair(0, 1, 1.0, [0.0, 2.0, 0.0]);
+        assert_eq!(a[0][1], 2.0);
+        assert_eq!(a[1][1], 2.0);
+    }
+}

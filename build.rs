@@ -38,7 +38,6 @@ fn mpi_include_dirs() -> Vec<PathBuf> {
 
 fn main() {
     let manifest = PathBuf::from(env::var("CARGO_MANIFEST_DIR").unwrap());
-    let out_dir = PathBuf::from(env::var("OUT_DIR").unwrap());
     println!("cargo:rerun-if-changed=cpp-shim");
     println!("cargo:rerun-if-changed=rust/ffi.rs");
     println!("cargo:rerun-if-changed=cbindgen.toml");
@@ -48,8 +47,8 @@ fn main() {
         fail("liblammps.so not found: apt-get install lammps liblammps-dev");
     }
 
-    // 1. the C header of rust/ffi.rs
-    let header = out_dir.join("dmp_core.h");
+    // 1. the C header of rust/ffi.rs, committed as cpp-shim/dmp_core.h (rewritten only when the
+    //    ABI changed; the test suite fails if the committed copy is stale)
     let cfg = cbindgen::Config::from_file(manifest.join("cbindgen.toml"))
         .unwrap_or_else(|e| fail(&format!("cbindgen.toml: {e}")));
     cbindgen::Builder::new()
@@ -57,7 +56,7 @@ fn main() {
         .with_src(manifest.join("rust/ffi.rs"))
         .generate()
         .unwrap_or_else(|e| fail(&format!("cbindgen: {e}")))
-        .write_to_file(&header);
+        .write_to_file(manifest.join("cpp-shim/dmp_core.h"));
 
     // 2. the C++ shim
     let tree = lammps_tree(&manifest);
@@ -74,7 +73,6 @@ fn main() {
     let mut b = cc::Build::new();
     b.cpp(true)
         .files(&files)
-        .include(&out_dir)
         .include(manifest.join("cpp-shim"))
         .include(&src)
         .define("LAMMPS_SMALLBIG", None)

@@ -165,7 +165,13 @@ impl SphPair {
             PairKind::HeatConduction => (a.real(2, "D", Bound::NonNegative)?, None),
             PairKind::RhoSum => (0.0, None),
         };
-        let mut count = 0;
+        // I ranges above J set nothing: say so before anything is changed
+        if !(ilo..=ihi).any(|i| jlo.max(i) <= jhi) {
+            return Err(a.error(format!(
+                "pair_coeff {} {} sets no type pair (I must not exceed J)",
+                words[0], words[1]
+            )));
+        }
         for i in ilo..=ihi {
             if let Some((rho0, c0)) = tait {
                 self.rho0[i] = rho0;
@@ -181,14 +187,7 @@ impl SphPair {
                 if let Some(s) = setflag.get_mut(k) {
                     *s = 1;
                 }
-                count += 1;
             }
-        }
-        if count == 0 {
-            return Err(a.error(format!(
-                "pair_coeff {} {} sets no type pair (I must not exceed J)",
-                words[0], words[1]
-            )));
         }
         Ok(())
     }

@@ -1,0 +1,317 @@
+//! Unit tests of the SPH pair styles: closed forms for two particles, conservation laws on
+//! random clouds, and the checks of `pair_coeff` and `init`.
+
+use super::*;
+use crate::sph::kernel::{LUCY_FD_2D, LUCY_FD_3D};
+use crate::sph::OwnedList;
+use approx::assert_relative_eq;
+
+/// A small deterministic pseudo-random generator (no dependencies).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
+    }
+}
+
+struct Cloud {
+    x: Vec<[f64; 3]>,
+    v: Vec<[f64; 3]>,
+    rho: Vec<f64>,
+    esph: Vec<f64>,
+    cv: Vec<f64>,
+    typ: Vec<i32>,
+    tag: Vec<i32>,
+    mass: Vec<f64>,
+}
+
+impl Cloud {
+    fn random(n: usize, three_d: bool, seed: u64, ntypes: i32) -> Cloud {
+        let mut r = Lcg(seed);
+        let mut c = Cloud { x: vec![], v: vec![], rho: vec![], esph: vec![], cv: vec![], typ: vec![], tag: vec![], mass: vec![0.0] };
+        for t in 1..=ntypes {
+            c.mass.push(0.8 + 0.3 * t as f64);
+        }
+        for k in 0..n {
+            let z = if three_d { r.next() } else { 0.0 };
+            c.x.push([r.next(), r.next(), z]);
+            let vz = if three_d { r.next() - 0.5 } else { 0.0 };
+            c.v.push([r.next() - 0.5, r.next() - 0.5, vz]);
+            c.rho.push(0.95 + 0.1 * r.next());
+            c.esph.push(1.0 + r.next());
+            c.cv.push(1.0 + 0.5 * r.next());
+            c.typ.push(1 + (k as i32 % ntypes));
+            c.tag.push(k as i32 + 1);
+        }
+        c
+    }
+
+    fn particles(&self) -> Particles<'_> {
+        Particles {
+            nlocal: self.x.len(),
+            x: &self.x,
+            v: &self.v,
+            rho: &self.rho,
+            esph: &self.esph,
+            cv: &self.cv,
+            typ: &self.typ,
+            tag: &self.tag,
+            mass: &self.mass,
+        }
+    }
+
+    /// All pairs i < j: a half list with every atom owned.
+    fn half_list(&self) -> OwnedList {
+        let n = self.x.len();
+        OwnedList { atoms: (0..n).collect(), neigh: (0..n).map(|i| ((i + 1) as i32..n as i32).collect()).collect() }
+    }
+
+    fn full_list(&self) -> OwnedList {
+        let n = self.x.len();
+        OwnedList {
+            atoms: (0..n).collect(),
+            neigh: (0..n).map(|i| (0..n as i32).filter(|&j| j as usize != i).collect()).collect(),
+        }
+    }
+}
+
+struct Out {
+    f: Vec<[f64; 3]>,
+    drho: Vec<f64>,
+    desph: Vec<f64>,
+}
+
+fn eval(pair: &mut SphPair, c: &Cloud, list: &OwnedList, three_d: bool) -> Out {
+    let n = c.x.len();
+    let mut o = Out { f: vec![[0.0; 3]; n], drho: vec![0.0; n], desph: vec![0.0; n] };
+    let mut rates = Rates { f: &mut o.f, drho: &mut o.drho, desph: &mut o.desph };
+    pair.compute(&c.particles(), &mut rates, list, three_d, true, VirialRequest::default()).unwrap();
+    o
+}
+
+fn style(kind: PairKind, ntypes: usize, coeffs: &[&[&str]], settings: &[&str]) -> SphPair {
+    let mut p = SphPair::new(kind);
+    p.settings(settings).unwrap();
+    let mut flags = vec![0; (ntypes + 1) * (ntypes + 1)];
+    for c in coeffs {
+        p.coeff(ntypes, c, &mut flags).unwrap();
+    }
+    p.init().unwrap();
+    p
+}
+
+fn lucy_f(r: f64, h: f64, three_d: bool) -> f64 {
+    let d = h - r;
+    if three_d {
+        -LUCY_FD_3D * d * d / h.powi(7)
+    } else {
+        -LUCY_FD_2D * d * d / h.powi(6)
+    }
+}
+
+fn two_particles(three_d: bool, approaching: bool) -> Cloud {
+    let mut c = Cloud::random(2, three_d, 7, 1);
+    c.x = vec![[0.0, 0.0, 0.0], [0.3, 0.2, if three_d { 0.1 } else { 0.0 }]];
+    let s = if approaching { 1.0 } else { -1.0 };
+    c.v = vec![[0.5 * s, 0.1, 0.0], [-0.2 * s, 0.0, 0.0]];
+    c.rho = vec![1010.0, 995.0];
+    c
+}
+
+#[test]
+fn taitwater_two_particles_equal_the_closed_form() {
+    for three_d in [false, true] {
+        for approaching in [true, false] {
+            let c = two_particles(three_d, approaching);
+            let (rho0, c0, alpha, h) = (1000.0, 10.0, 0.8, 0.5);
+            let mut p = style(PairKind::TaitWater, 1, &[&["1", "1", "1000", "10", "0.8", "0.5"]], &[]);
+            let o = eval(&mut p, &c, &c.half_list(), three_d);
+
+            let b = c0 * c0 * rho0 / 7.0;
+            let pr = |rho: f64| b * ((rho / rho0).powi(7) - 1.0);
+            let del: Vec<f64> = (0..3).map(|k| c.x[0][k] - c.x[1][k]).collect();
+            let dv: Vec<f64> = (0..3).map(|k| c.v[0][k] - c.v[1][k]).collect();
+            let r2: f64 = del.iter().map(|d| d * d).sum();
+            let dvdr: f64 = del.iter().zip(&dv).map(|(a, b)| a * b).sum();
+            let fw = lucy_f(r2.sqrt(), h, three_d);
+            let pi = if dvdr < 0.0 {
+                let mu = h * dvdr / (r2 + 0.01 * h * h);
+                -alpha * 2.0 * c0 * mu / (c.rho[0] + c.rho[1])
+            } else {
+                0.0
+            };
+            let m = c.mass[1];
+            let scalar = -m * m * (pr(c.rho[0]) / c.rho[0].powi(2) + pr(c.rho[1]) / c.rho[1].powi(2) + pi) * fw;
+            for k in 0..3 {
+                assert_relative_eq!(o.f[0][k], scalar * del[k], max_relative = 1e-12, epsilon = 1e-12);
+                assert_relative_eq!(o.f[1][k], -scalar * del[k], max_relative = 1e-12, epsilon = 1e-12);
+            }
+            assert_relative_eq!(o.drho[0], m * dvdr * fw, max_relative = 1e-12);
+            assert_relative_eq!(o.drho[1], m * dvdr * fw, max_relative = 1e-12);
+            assert_relative_eq!(o.desph[0], -0.5 * scalar * dvdr, max_relative = 1e-12);
+            assert_relative_eq!(o.desph[1], -0.5 * scalar * dvdr, max_relative = 1e-12);
+        }
+    }
+}
+
+#[test]
+fn lj_long_range_correction_is_added_once_per_particle() {
+    let c = two_particles(true, false); // receding: no artificial viscosity
+    let h: f64 = 1.0;
+    let mut p = style(PairKind::Lj, 1, &[&["1", "1", "0.5", "1.0"]], &[]);
+    let mut c = c;
+    c.rho = vec![0.7, 0.65];
+    let o = eval(&mut p, &c, &c.half_list(), true);
+    let lrc = -11.1701 * (1.0 / h.powi(9) - 1.5 / h.powi(3));
+    let pr = |k: usize| lennard_jones_state(c.rho[k], c.esph[k] / c.cv[k]).0 / (c.rho[k] * c.rho[k]) + lrc;
+    let del = [-0.3, -0.2, -0.1];
+    let r = (0.09f64 + 0.04 + 0.01).sqrt();
+    let m = c.mass[1];
+    let scalar = -m * m * (pr(0) + pr(1)) * lucy_f(r, h, true);
+    for k in 0..3 {
+        assert_relative_eq!(o.f[0][k], scalar * del[k], max_relative = 1e-12);
+    }
+}
+
+/// Σf = 0 (momentum) and Σ f·v + Σ dE/dt = 0 (energy) to round-off, on a random cloud.
+#[test]
+fn force_styles_conserve_momentum_and_energy() {
+    let cases: Vec<(PairKind, Vec<Vec<&str>>)> = vec![
+        (PairKind::TaitWater, vec![vec!["1", "1", "1.0", "3.0", "0.5", "0.4"], vec!["1", "2", "1.1", "2.0", "0.3", "0.35"], vec!["2", "2", "1.1", "2.0", "0.2", "0.3"]]),
+        (PairKind::TaitWaterMorris, vec![vec!["*", "*", "1.0", "3.0", "0.05", "0.4"]]),
+        (PairKind::IdealGas, vec![vec!["*", "*", "0.7", "0.4"]]),
+        (PairKind::Lj, vec![vec!["*", "*", "0.7", "0.4"]]),
+    ];
+    for three_d in [false, true] {
+        for (kind, coeffs) in &cases {
+            let c = Cloud::random(60, three_d, 11, 2);
+            let refs: Vec<&[&str]> = coeffs.iter().map(|v| v.as_slice()).collect();
+            let mut p = style(*kind, 2, &refs, &[]);
+            let o = eval(&mut p, &c, &c.half_list(), three_d);
+            let fmax = o.f.iter().flat_map(|f| f.iter()).fold(0.0f64, |a, b| a.max(b.abs()));
+            assert!(fmax > 0.0, "{kind:?}: no interactions");
+            for k in 0..3 {
+                let s: f64 = o.f.iter().map(|f| f[k]).sum();
+                assert!(s.abs() < 1e-12 * fmax * 60.0, "{kind:?} 3d={three_d}: sum f[{k}] = {s}");
+            }
+            let power: f64 = o.f.iter().zip(&c.v).map(|(f, v)| f[0] * v[0] + f[1] * v[1] + f[2] * v[2]).sum();
+            let heat: f64 = o.desph.iter().sum();
+            let scale: f64 = o.desph.iter().map(|d| d.abs()).sum();
+            assert!((power + heat).abs() < 1e-12 * scale, "{kind:?} 3d={three_d}: power {power} heat {heat}");
+        }
+    }
+}
+
+#[test]
+fn heat_conduction_conserves_energy_and_flows_downhill() {
+    for three_d in [false, true] {
+        let c = Cloud::random(50, three_d, 5, 2);
+        let mut p = style(PairKind::HeatConduction, 2, &[&["*", "*", "0.1", "0.45"]], &[]);
+        let o = eval(&mut p, &c, &c.half_list(), three_d);
+        let total: f64 = o.desph.iter().sum();
+        let scale: f64 = o.desph.iter().map(|d| d.abs()).sum();
+        assert!(scale > 0.0);
+        assert!(total.abs() < 1e-13 * scale, "sum desph = {total}");
+        // the hottest particle with neighbours loses energy
+        let hot = (0..50).max_by(|&a, &b| c.esph[a].partial_cmp(&c.esph[b]).unwrap()).unwrap();
+        assert!(o.desph[hot] <= 0.0);
+    }
+}
+
+/// Morris viscosity decelerates a shear: the viscous part alone removes kinetic energy.
+#[test]
+fn morris_viscosity_dissipates() {
+    let mut c = Cloud::random(40, false, 3, 1);
+    c.rho = vec![1.0; 40]; // P = 0: only viscous forces remain
+    let mut p = style(PairKind::TaitWaterMorris, 1, &[&["1", "1", "1.0", "3.0", "0.1", "0.5"]], &[]);
+    let o = eval(&mut p, &c, &c.half_list(), false);
+    let power: f64 = o.f.iter().zip(&c.v).map(|(f, v)| f[0] * v[0] + f[1] * v[1]).sum();
+    assert!(power < 0.0, "viscous power {power} must be negative");
+}
+
+#[test]
+fn rho_sum_of_a_lattice_is_its_density() {
+    for three_d in [false, true] {
+        let a: f64 = 0.1;
+        let n = if three_d { 9 } else { 21 };
+        let mut c = Cloud::random(0, three_d, 1, 1);
+        for i in 0..n {
+            for j in 0..n {
+                for k in 0..(if three_d { n } else { 1 }) {
+                    c.x.push([i as f64 * a, j as f64 * a, k as f64 * a]);
+                    c.typ.push(1);
+                }
+            }
+        }
+        let m = c.mass[1];
+        let p = style(PairKind::RhoSum, 1, &[&["1", "1", "0.35"]], &["1"]);
+        let mut rho = vec![0.0; c.x.len()];
+        let centre = if three_d { (n * n * n) / 2 } else { (n * n) / 2 };
+        let list = c.full_list();
+        assert!(p.rho_sum(&c.x, &c.typ, &c.mass, &mut rho, &list, three_d, 4));
+        let expected = m / a.powi(if three_d { 3 } else { 2 });
+        assert_relative_eq!(rho[centre], expected, max_relative = 2e-3);
+        // nstep = 3: not on step 4
+        let p3 = style(PairKind::RhoSum, 1, &[&["1", "1", "0.35"]], &["3"]);
+        assert!(!p3.rho_sum(&c.x, &c.typ, &c.mass, &mut rho, &list, three_d, 4));
+    }
+}
+
+#[test]
+fn a_state_the_eos_cannot_represent_names_the_atom() {
+    let mut c = Cloud::random(3, false, 9, 1);
+    c.esph[1] = -1.0;
+    c.tag[1] = 42;
+    let mut p = style(PairKind::IdealGas, 1, &[&["1", "1", "0.1", "0.5"]], &[]);
+    let n = 3;
+    let (mut f, mut dr, mut de) = (vec![[0.0; 3]; n], vec![0.0; n], vec![0.0; n]);
+    let mut rates = Rates { f: &mut f, drho: &mut dr, desph: &mut de };
+    let e = p.compute(&c.particles(), &mut rates, &c.half_list(), false, true, VirialRequest::default()).unwrap_err();
+    assert!(e.0.contains("pair_style sph/idealgas: atom 42"), "{}", e.0);
+    assert!(e.0.contains("esph = -1"), "{}", e.0);
+}
+
+#[test]
+fn coefficient_errors_name_style_and_argument() {
+    let mut p = SphPair::new(PairKind::TaitWater);
+    let mut flags = vec![0; 9];
+    let e = p.coeff(2, &["1", "1", "1000", "10", "1.0"], &mut flags).unwrap_err();
+    assert_eq!(e.0, "pair_style sph/taitwater: pair_coeff expects 6 arguments (I J rho0 c0 viscosity h), got 5");
+    let e = p.coeff(2, &["1", "3", "1000", "10", "1.0", "0.1"], &mut flags).unwrap_err();
+    assert!(e.0.contains("argument 2 (J) must be an atom type or type range within 1-2, got '3'"), "{}", e.0);
+    let e = p.coeff(2, &["1", "1", "1000", "10", "1.0", "0"], &mut flags).unwrap_err();
+    assert!(e.0.contains("argument 6 (h) must be a number > 0, got '0'"), "{}", e.0);
+    let e = p.coeff(2, &["1", "1", "-1", "10", "1.0", "0.1"], &mut flags).unwrap_err();
+    assert!(e.0.contains("(rho0) must be a number > 0"), "{}", e.0);
+    let e = p.coeff(2, &["2", "1", "1", "10", "1.0", "0.1"], &mut flags).unwrap_err();
+    assert!(e.0.contains("sets no type pair"), "{}", e.0);
+    assert!(flags.iter().all(|&f| f == 0));
+
+    // types 1 and 2 interact, but type 2 never got its own rho0 and c0
+    p.coeff(2, &["1", "*", "1000", "10", "1.0", "0.1"], &mut flags).unwrap();
+    assert_eq!(flags, vec![0, 0, 0, 0, 1, 1, 0, 0, 0]);
+    let e = p.init().unwrap_err();
+    assert!(e.0.contains("type 2 has no rho0 and c0"), "{}", e.0);
+    assert!(p.init_one(2, 2).is_err());
+
+    let mut r = SphPair::new(PairKind::RhoSum);
+    assert!(r.settings(&["-1"]).unwrap_err().0.contains("(nstep) must be an integer >= 0"));
+    assert!(r.settings(&[]).unwrap_err().0.contains("pair_style expects 1 argument (nstep), got 0"));
+    let mut t = SphPair::new(PairKind::IdealGas);
+    assert!(t.settings(&["1"]).unwrap_err().0.contains("pair_style expects 0 arguments (none), got 1"));
+}
+
+#[test]
+fn tables_are_mirrored_at_init() {
+    let p = style(
+        PairKind::IdealGas,
+        2,
+        &[&["1", "1", "0.1", "0.5"], &["1", "2", "0.2", "0.6"], &["2", "2", "0.3", "0.7"]],
+        &[],
+    );
+    assert_eq!(p.init_one(2, 1).unwrap(), 0.6);
+    let t = p.tables();
+    assert_eq!(t.param[2 * 3 + 1], 0.2);
+    assert_eq!(t.cutsq[2 * 3 + 1], 0.36);
+}

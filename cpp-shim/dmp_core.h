@@ -150,6 +150,8 @@ extern void dmp_shim_plugin_init(void *lmp, void *handle, void *regfunc);
 
 extern void dmp_shim_input_file(void *input);
 
+extern void dmp_shim_lammps_create(void *lmp);
+
 extern int dmp_shim_register(void *lmp);
 
 /**
@@ -157,6 +159,13 @@ extern int dmp_shim_register(void *lmp);
  * registers every style of the package, then runs the real input loop.
  */
 void _ZN9LAMMPS_NS5Input4fileEv(void *input);
+
+/**
+ * Interposes `LAMMPS_NS::LAMMPS::create()` when preloaded: LAMMPS calls it when an instance
+ * is constructed and again at `clear`, which rebuilds the style registries; registering after
+ * it keeps the styles available across `clear`.
+ */
+void _ZN9LAMMPS_NS6LAMMPS6createEv(void *lmp);
 
 /**
  * Make every style of the package available in a LAMMPS instance (a `LAMMPS*`, e.g. the

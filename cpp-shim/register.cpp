@@ -1,6 +1,8 @@
 // lammps-dmp: the one registration file of the plugin library. Three ways in:
 //  - lammpsplugin_init (LAMMPS' plugin API; `plugin load`),
-//  - Input::file() interposed when the library is preloaded into the stock lmp (bin/lmp-dmp),
+//  - LAMMPS::create() and Input::file() interposed when the library is preloaded into the
+//    stock lmp (bin/lmp-dmp): create() runs at construction and at every `clear`; file() is
+//    the fallback should a LAMMPS build bind create() internally,
 //  - dmp_register(LAMMPS*) for Python and other library users.
 // All three end in the same table of styles.
 #include "atom_vec_sph.h"
@@ -138,20 +140,33 @@ extern "C" void dmp_shim_plugin_init(void *lmp_, void *handle, void *regfunc_)
   register_atom_styles(lmp);
 }
 
+namespace {
+typedef void (*MemberFn)(void *);
+
+// the definition the preloaded one stands in front of
+MemberFn next_definition(const char *symbol, const char *what)
+{
+  dlerror();
+  auto fn = (MemberFn) dlsym(RTLD_NEXT, symbol);
+  if (!fn) {
+    const char *why = dlerror();
+    fprintf(stderr, "lammps-dmp: cannot find LAMMPS' %s behind the preload: %s\n", what, why ? why : "");
+    exit(1);
+  }
+  return fn;
+}
+}    // namespace
+
 extern "C" void dmp_shim_input_file(void *input)
 {
-  typedef void (*InputFile)(void *);
-  static InputFile next = nullptr;
-  auto *in = static_cast<Input *>(input);
-  register_styles(InputPeek::lmp_of(in));
-  if (!next) {
-    dlerror();
-    next = (InputFile) dlsym(RTLD_NEXT, "_ZN9LAMMPS_NS5Input4fileEv");
-    if (!next) {
-      const char *why = dlerror();
-      fprintf(stderr, "lammps-dmp: cannot find LAMMPS' Input::file() behind the preload: %s\n", why ? why : "");
-      exit(1);
-    }
-  }
+  static MemberFn next = next_definition("_ZN9LAMMPS_NS5Input4fileEv", "Input::file()");
+  register_styles(InputPeek::lmp_of(static_cast<Input *>(input)));
   next(input);
+}
+
+extern "C" void dmp_shim_lammps_create(void *lmp)
+{
+  static MemberFn next = next_definition("_ZN9LAMMPS_NS6LAMMPS6createEv", "LAMMPS::create()");
+  next(lmp);
+  register_styles(static_cast<LAMMPS *>(lmp));
 }

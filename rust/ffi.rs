@@ -464,6 +464,7 @@ pub extern "C" fn dmp_compute_sph_atom(
 extern "C" {
     fn dmp_shim_plugin_init(lmp: *mut c_void, handle: *mut c_void, regfunc: *mut c_void);
     fn dmp_shim_input_file(input: *mut c_void);
+    fn dmp_shim_lammps_create(lmp: *mut c_void);
     fn dmp_shim_register(lmp: *mut c_void) -> c_int;
 }
 
@@ -480,6 +481,15 @@ pub extern "C" fn lammpsplugin_init(lmp: *mut c_void, handle: *mut c_void, regfu
 pub extern "C" fn dmp_input_file_interposer(input: *mut c_void) {
     // SAFETY: called by lmp's main() as Input::file() on a valid Input*.
     unsafe { dmp_shim_input_file(input) }
+}
+
+/// Interposes `LAMMPS_NS::LAMMPS::create()` when preloaded: LAMMPS calls it when an instance
+/// is constructed and again at `clear`, which rebuilds the style registries; registering after
+/// it keeps the styles available across `clear`.
+#[export_name = "_ZN9LAMMPS_NS6LAMMPS6createEv"]
+pub extern "C" fn dmp_lammps_create_interposer(lmp: *mut c_void) {
+    // SAFETY: called by LAMMPS as LAMMPS::create() on a valid LAMMPS*.
+    unsafe { dmp_shim_lammps_create(lmp) }
 }
 
 /// Make every style of the package available in a LAMMPS instance (a `LAMMPS*`, e.g. the

@@ -3,8 +3,10 @@
 #include "atom_vec_sph.h"
 
 #include "atom.h"
+#include "error.h"
 
 #include <cstring>
+#include <string>
 
 using namespace LAMMPS_NS;
 using namespace dmp;
@@ -38,6 +40,13 @@ AtomVecSPH::AtomVecSPH(LAMMPS *lmp) :
   fields_data_vel = (char *) "id v";
 
   setup_fields();
+}
+
+// AtomVec's own check says only "Invalid atom_style command"
+void AtomVecSPH::process_args(int narg, char **)
+{
+  if (narg)
+    error->all(FLERR, "atom_style sph: expects no arguments, got " + std::to_string(narg));
 }
 
 void AtomVecSPH::grow_pointers()

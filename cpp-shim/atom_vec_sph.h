@@ -10,6 +10,7 @@ namespace dmp {
 class AtomVecSPH : public LAMMPS_NS::AtomVec {
  public:
   AtomVecSPH(LAMMPS_NS::LAMMPS *lmp);
+  void process_args(int narg, char **arg) override;
   void grow_pointers() override;
   void force_clear(int n, size_t nbytes) override;
   void create_atom_post(int i) override;

@@ -138,6 +138,12 @@ extern "C" void dmp_shim_plugin_init(void *lmp_, void *handle, void *regfunc_)
   }
   // the plugin API of this LAMMPS version has no atom styles: enter them directly
   register_atom_styles(lmp);
+  // ...which `plugin unload`/`plugin clear` cannot remove: upstream's plugin command dlcloses
+  // the library once its last registered style is unloaded, leaving atom_style sph (and any
+  // live AtomVecSPH) pointing into unmapped code. Keep the library loaded for good.
+  Dl_info self;
+  if (dladdr((void *) &dmp_shim_plugin_init, &self) && self.dli_fname)
+    dlopen(self.dli_fname, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
 }
 
 namespace {

@@ -21,6 +21,8 @@ BINARIES = {
     "stock": "/usr/bin/lmp",
 }
 OUT = os.path.join(ROOT, "target", "test-out")
+PYTHON = "/usr/bin/python3"  # Debian's, which has python3-lammps
+PYTHON_DIR = os.path.join(ROOT, "python")  # holds the lammps_dmp module
 
 
 def lammps_tree():
@@ -88,6 +90,34 @@ def run(deck, binary="dmp", np=1, cwd=None, files=None, args=(), stdin_deck=Fals
         if stdin_deck:
             stdin.close()
     return Run(p.returncode, p.stdout, p.stderr, cwd)
+
+
+def run_python(code, cwd=None, files=None, timeout=900, env=None):
+    """Run the Python program `code` (text) with Debian's python3 in a fresh process, in `cwd`
+    (a new work dir by default), with python/ (the lammps_dmp module) first on sys.path.
+    `files` as for run(). Thermo output of LAMMPS goes wherever the program sends it."""
+    cwd = cwd or workdir("python")
+    for name, content in (files or {}).items():
+        dst = os.path.join(cwd, name)
+        if content.startswith("@"):
+            shutil.copy(content[1:], dst)
+        else:
+            with open(dst, "w") as fh:
+                fh.write(content)
+    with open(os.path.join(cwd, "script.py"), "w") as fh:
+        fh.write(code)
+    e = dict(os.environ)
+    e["PYTHONPATH"] = PYTHON_DIR + (os.pathsep + e["PYTHONPATH"] if e.get("PYTHONPATH") else "")
+    e.update(env or {})
+    p = subprocess.run([PYTHON, "script.py"], cwd=cwd, stdin=subprocess.DEVNULL, capture_output=True,
+                       text=True, timeout=timeout, env=e)
+    return Run(p.returncode, p.stdout, p.stderr, cwd)
+
+
+def read_thermo(path):
+    """Thermo rows of a log file (see parse_thermo)."""
+    with open(path) as fh:
+        return parse_thermo(fh.read())
 
 
 NUM = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")

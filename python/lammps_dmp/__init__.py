@@ -1,0 +1,78 @@
+"""lammps-dmp for Python: make every lammps-dmp style available in a ``lammps.lammps()`` instance.
+
+Debian's python3-lammps drives the stock liblammps, which has neither the SPH styles nor a
+``plugin`` command. ``load()`` loads the lammps-dmp plugin library into the process and
+registers its styles (``atom_style sph``, the ``sph/*`` pair styles, ``fix sph``,
+``fix sph/stationary``, the ``compute sph/*/atom`` computes, their ``meso`` aliases, and a
+``plugin`` command) in one LAMMPS instance::
+
+    import lammps, lammps_dmp
+    lmp = lammps.lammps()
+    lammps_dmp.load(lmp)
+    lmp.command("atom_style sph")
+
+Call ``load()`` once per instance, after creating it and again after a ``clear`` command
+(``clear`` rebuilds LAMMPS' style registries, so the styles have to be registered anew).
+
+The library is, in this order: the ``library`` argument, the environment variable
+``DMP_PLUGIN``, ``target/release/libdmpplugin.so`` of the source tree this module sits in,
+or the installed ``/usr/lib/x86_64-linux-gnu/lammps/plugins/libdmpplugin.so``.
+"""
+import ctypes
+import os
+
+__all__ = ["load", "library_path", "PluginNotFound"]
+
+INSTALLED = "/usr/lib/x86_64-linux-gnu/lammps/plugins/libdmpplugin.so"
+_HERE = os.path.dirname(os.path.abspath(__file__))
+IN_TREE = os.path.normpath(os.path.join(_HERE, "..", "..", "target", "release", "libdmpplugin.so"))
+
+
+class PluginNotFound(FileNotFoundError):
+    """The lammps-dmp plugin library does not exist where it was looked for."""
+
+
+def library_path(library=None):
+    """The plugin library ``load()`` would use (an absolute path); raises PluginNotFound."""
+    if library is None:
+        library = os.environ.get("DMP_PLUGIN") or None
+    if library is not None:
+        if not os.path.isfile(library):
+            raise PluginNotFound("lammps-dmp plugin library not found: %s" % library)
+        return os.path.abspath(library)
+    for cand in (IN_TREE, INSTALLED):
+        if os.path.isfile(cand):
+            return cand
+    raise PluginNotFound(
+        "lammps-dmp plugin library not found (looked for $DMP_PLUGIN, %s and %s); "
+        "build it with 'cargo build --release' or pass library=..." % (IN_TREE, INSTALLED))
+
+
+_loaded = {}
+
+
+def _library(path):
+    if path not in _loaded:
+        try:
+            lib = ctypes.CDLL(path, mode=ctypes.RTLD_GLOBAL)
+            register = lib.dmp_register
+        except (OSError, AttributeError) as e:
+            raise OSError("cannot load the lammps-dmp plugin %s: %s" % (path, e)) from e
+        register.argtypes = [ctypes.c_void_p]
+        register.restype = ctypes.c_int
+        _loaded[path] = lib
+    return _loaded[path]
+
+
+def load(lmp, library=None):
+    """Register every lammps-dmp style in ``lmp`` (a ``lammps.lammps`` instance, or its raw
+    ``LAMMPS*`` as a ``ctypes.c_void_p`` or int). Returns the number of registry entries made."""
+    handle = getattr(lmp, "lmp", lmp)
+    if isinstance(handle, ctypes.c_void_p):
+        handle = handle.value
+    if not handle:
+        raise ValueError("lammps_dmp.load: the LAMMPS instance is closed or was never opened")
+    n = _library(library_path(library)).dmp_register(ctypes.c_void_p(handle))
+    if n <= 0:
+        raise RuntimeError("lammps_dmp.load: dmp_register failed (%d)" % n)
+    return n

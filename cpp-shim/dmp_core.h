@@ -126,14 +126,15 @@ bool dmp_pair_compute(struct DmpPair *p, const struct DmpAtoms *atoms, const str
 int dmp_pair_rho_sum(struct DmpPair *p, const struct DmpAtoms *atoms, const struct DmpNeighList *list, int dimension, int64_t ntimestep, struct DmpError *err);
 
 /**
- * Gather `src[list[k]]` into `buf` (forward communication of a per-atom scalar).
+ * Gather `width` values per atom, `src[list[k]*width ..]`, into `buf` (forward communication
+ * of a per-atom quantity). Returns the number of doubles packed, -1 on a bad index.
  */
-int dmp_pack_scalar(int n, const int *list, const double *src, int nall, double *buf);
+int dmp_pack(int n, const int *list, const double *src, int width, int nall, double *buf);
 
 /**
- * Scatter `buf` into `dst[first..first+n]`.
+ * Scatter `buf` into `dst[first*width .. (first+n)*width]`.
  */
-void dmp_unpack_scalar(int n, int first, const double *buf, double *dst);
+void dmp_unpack(int n, int first, const double *buf, int width, double *dst);
 
 /**
  * Integrator stages: 0 setup (v_est = v), 1 initial, 2 final (fix sph);

@@ -4,6 +4,7 @@
 #include "dmp_shim.h"
 
 #include "atom.h"
+#include "comm.h"
 #include "error.h"
 #include "force.h"
 #include "update.h"
@@ -25,6 +26,7 @@ FixSPH::FixSPH(LAMMPS *lmp, int narg, char **arg, bool stationary_) :
                           "), got " + std::to_string(narg - 3));
   require_sph_atom_style(lmp, label.c_str(), !stationary, false);
   time_integrate = stationary ? 0 : 1;
+  comm_forward = 3;    // vest
 }
 
 int FixSPH::setmask()
@@ -54,9 +56,24 @@ void FixSPH::stage(int which)
   if (!dmp_fix_sph(which, &view, &err)) error->one(FLERR, err.text);
 }
 
+// Before the first force evaluation vest = v, on the ghost copies too: otherwise ghosts keep
+// the vest that borders() sent before it was set, and the first step depends on the domain
+// decomposition (upstream's fix sph does not send it).
 void FixSPH::setup_pre_force(int)
 {
-  if (!stationary) stage(SETUP);
+  if (stationary) return;
+  stage(SETUP);
+  comm->forward_comm_fix(this);
+}
+
+int FixSPH::pack_forward_comm(int n, int *list, double *buf, int, int *)
+{
+  return dmp_pack(n, list, atom->vest ? atom->vest[0] : nullptr, 3, atom->nlocal + atom->nghost, buf);
+}
+
+void FixSPH::unpack_forward_comm(int n, int first, double *buf)
+{
+  dmp_unpack(n, first, buf, 3, atom->vest ? atom->vest[0] : nullptr);
 }
 
 void FixSPH::initial_integrate(int)

@@ -16,6 +16,8 @@ class FixSPH : public LAMMPS_NS::Fix {
   void initial_integrate(int) override;
   void final_integrate() override;
   void reset_dt() override;
+  int pack_forward_comm(int n, int *list, double *buf, int pbc_flag, int *pbc) override;
+  void unpack_forward_comm(int n, int first, double *buf) override;
 
  private:
   bool stationary;

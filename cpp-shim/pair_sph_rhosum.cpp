@@ -41,10 +41,10 @@ void PairSPHRhoSum::compute(int eflag, int vflag)
 
 int PairSPHRhoSum::pack_forward_comm(int n, int *list, double *buf, int, int *)
 {
-  return dmp_pack_scalar(n, list, atom->rho, atom->nlocal + atom->nghost, buf);
+  return dmp_pack(n, list, atom->rho, 1, atom->nlocal + atom->nghost, buf);
 }
 
 void PairSPHRhoSum::unpack_forward_comm(int n, int first, double *buf)
 {
-  dmp_unpack_scalar(n, first, buf, atom->rho);
+  dmp_unpack(n, first, buf, 1, atom->rho);
 }

@@ -184,6 +184,11 @@ void PluginCommand::clear()
   for (auto &e : mine) unload(e.style, e.name);
 }
 
+void dmp::forget_plugins(LAMMPS *lmp)
+{
+  loaded().erase(lmp);
+}
+
 Command *dmp::create_plugin_command(LAMMPS *lmp)
 {
   return new PluginCommand(lmp);

@@ -22,6 +22,9 @@ class PluginCommand : public LAMMPS_NS::Command {
 
 LAMMPS_NS::Command *create_plugin_command(LAMMPS_NS::LAMMPS *lmp);
 
+// drop the record of what `plugin load` entered into this instance (its registries were rebuilt)
+void forget_plugins(LAMMPS_NS::LAMMPS *lmp);
+
 // the lammpsplugin_regfunc of this command: enters one style into the instance's registries
 extern "C" void dmp_plugin_register(void *plugin, void *lmp);
 

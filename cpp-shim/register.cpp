@@ -163,16 +163,23 @@ MemberFn next_definition(const char *symbol, const char *what)
 }
 }    // namespace
 
+// set once LAMMPS::create() was seen: the styles are then registered at every create(), and
+// Input::file() (which `include` also runs) must not re-register what `plugin unload` removed
+static bool create_interposed = false;
+
 extern "C" void dmp_shim_input_file(void *input)
 {
   static MemberFn next = next_definition("_ZN9LAMMPS_NS5Input4fileEv", "Input::file()");
-  register_styles(InputPeek::lmp_of(static_cast<Input *>(input)));
+  if (!create_interposed) register_styles(InputPeek::lmp_of(static_cast<Input *>(input)));
   next(input);
 }
 
 extern "C" void dmp_shim_lammps_create(void *lmp)
 {
   static MemberFn next = next_definition("_ZN9LAMMPS_NS6LAMMPS6createEv", "LAMMPS::create()");
+  create_interposed = true;
   next(lmp);
+  // fresh registries: what `plugin load` entered before is gone
+  forget_plugins(static_cast<LAMMPS *>(lmp));
   register_styles(static_cast<LAMMPS *>(lmp));
 }

@@ -348,34 +348,38 @@ pub extern "C" fn dmp_pair_rho_sum(
     }
 }
 
-/// Gather `src[list[k]]` into `buf` (forward communication of a per-atom scalar).
+/// Gather `width` values per atom, `src[list[k]*width ..]`, into `buf` (forward communication
+/// of a per-atom quantity). Returns the number of doubles packed, -1 on a bad index.
 #[no_mangle]
-pub extern "C" fn dmp_pack_scalar(n: c_int, list: *const c_int, src: *const f64, nall: c_int, buf: *mut f64) -> c_int {
+pub extern "C" fn dmp_pack(n: c_int, list: *const c_int, src: *const f64, width: c_int, nall: c_int, buf: *mut f64) -> c_int {
+    let w = width.max(0) as usize;
     let idx = slice(list, n.max(0) as usize);
-    let src = slice(src, nall.max(0) as usize);
-    let out = slice_mut(buf, idx.len());
+    let src = slice(src, nall.max(0) as usize * w);
+    let out = slice_mut(buf, idx.len() * w);
     let ok = catch_unwind(AssertUnwindSafe(|| {
-        for (o, &i) in out.iter_mut().zip(idx) {
-            *o = src[i as usize];
+        for (o, &i) in out.chunks_exact_mut(w.max(1)).zip(idx) {
+            let i = i as usize * w;
+            o.copy_from_slice(&src[i..i + w]);
         }
     }));
     if ok.is_ok() {
-        idx.len() as c_int
+        (idx.len() * w) as c_int
     } else {
         -1
     }
 }
 
-/// Scatter `buf` into `dst[first..first+n]`.
+/// Scatter `buf` into `dst[first*width .. (first+n)*width]`.
 #[no_mangle]
-pub extern "C" fn dmp_unpack_scalar(n: c_int, first: c_int, buf: *const f64, dst: *mut f64) {
-    let n = n.max(0) as usize;
-    let first = first.max(0) as usize;
-    let src = slice(buf, n);
+pub extern "C" fn dmp_unpack(n: c_int, first: c_int, buf: *const f64, width: c_int, dst: *mut f64) {
+    let w = width.max(0) as usize;
+    let n = n.max(0) as usize * w;
+    let first = first.max(0) as usize * w;
     if n == 0 || dst.is_null() {
         return;
     }
-    // SAFETY: dst has at least first + n elements (LAMMPS' ghost range).
+    let src = slice(buf, n);
+    // SAFETY: dst has at least (first + n) * width elements (LAMMPS' ghost range).
     let out = unsafe { std::slice::from_raw_parts_mut(dst.add(first), n) };
     out.copy_from_slice(src);
 }

@@ -306,13 +306,10 @@ print(json.dumps({"styles": [x.has_style("pair", "sph/taitwater") for x in (a, b
             with self.subTest(log=log):
                 self.assertThermo(read_thermo(r.path(log)), reference())
 
-    @unittest.expectedFailure
     def test_clear_keeps_styles(self):
-        # KNOWN BUG (remove the decorator once fixed; an unexpected success fails the run):
-        # `clear` rebuilds LAMMPS' style registries. Under bin/lmp-dmp the preloaded
-        # LAMMPS::create() interposer registers again; here liblammps is loaded (and its PLT
-        # entry for create() bound) before lammps_dmp loads the plugin, so nothing does.
-        # as under bin/lmp-dmp (PreloadWrapper.test_clear_keeps_styles): `clear` keeps the styles
+        # `clear` rebuilds LAMMPS' style registries; importing lammps_dmp before the instance
+        # is created puts the library in front of LAMMPS::create(), which registers again, as
+        # under bin/lmp-dmp (PreloadWrapper.test_clear_keeps_styles)
         r, out = self.python("""
 lmp = new("a.log")
 lammps_dmp.load(lmp)

@@ -11,8 +11,10 @@ registers its styles (``atom_style sph``, the ``sph/*`` pair styles, ``fix sph``
     lammps_dmp.load(lmp)
     lmp.command("atom_style sph")
 
-Call ``load()`` once per instance, after creating it and again after a ``clear`` command
-(``clear`` rebuilds LAMMPS' style registries, so the styles have to be registered anew).
+Importing the module already loads the library (when it can be found): LAMMPS instances
+created afterwards get the styles at construction and keep them across ``clear``, which
+rebuilds LAMMPS' style registries. ``load()`` registers them explicitly, whatever the order;
+for an instance created before the import, call it again after each ``clear``.
 
 The library is, in this order: the ``library`` argument, the environment variable
 ``DMP_PLUGIN``, ``target/release/libdmpplugin.so`` of the source tree this module sits in,
@@ -76,3 +78,13 @@ def load(lmp, library=None):
     if n <= 0:
         raise RuntimeError("lammps_dmp.load: dmp_register failed (%d)" % n)
     return n
+
+
+# Loaded before the first instance is created, the library stands in front of liblammps'
+# LAMMPS::create() (whose PLT entry is bound lazily at first use), so that every instance
+# registers the styles when it is created and again at `clear`. Without a library here,
+# load() reports what is missing.
+try:
+    _library(library_path())
+except (OSError, FileNotFoundError):
+    pass

@@ -159,6 +159,11 @@ impl SphPair {
                 let rho0 = a.real(2, "rho0", Bound::Positive)?;
                 let c0 = a.real(3, "c0", Bound::NonNegative)?;
                 let visc = a.real(4, "viscosity", Bound::NonNegative)?;
+                if !tait_b(rho0, c0).is_finite() {
+                    return Err(a.error(format!(
+                        "pair_coeff rho0 = {rho0:?} and c0 = {c0:?} give a Tait stiffness B = c0^2 rho0/7 beyond double precision"
+                    )));
+                }
                 (visc, Some((rho0, c0)))
             }
             PairKind::IdealGas | PairKind::Lj => (a.real(2, "viscosity", Bound::NonNegative)?, None),
@@ -254,6 +259,26 @@ impl SphPair {
         PairTables { n1: self.n + 1, cut: &self.cut, cutsq: &self.cutsq, param: &self.param }
     }
 
+    /// Reject an owned atom of this style whose density or energy no SPH style can work with
+    /// (ρ ≤ 0 or not finite, E not finite), naming it, before the loops spread NaN.
+    fn check_owned(&self, p: &Particles) -> Result<()> {
+        for k in 0..p.nlocal.min(p.x.len()) {
+            let t = p.typ[k] as usize;
+            if !self.active.get(t).copied().unwrap_or(false) {
+                continue;
+            }
+            let (rho, e) = (p.rho[k], p.esph.get(k).copied().unwrap_or(0.0));
+            if !(rho > 0.0 && rho.is_finite() && e.is_finite()) {
+                return Err(UserError(format!(
+                    "{}: atom {} has density rho = {rho:?} and energy esph = {e:?}; SPH needs a finite rho > 0 and finite esph",
+                    self.kind.label(),
+                    p.tag.get(k).copied().unwrap_or(-1),
+                )));
+            }
+        }
+        Ok(())
+    }
+
     /// Fill the per-atom (P/ρ², c) of the style's equation of state, and reject an owned atom
     /// whose state is not finite before it can spread.
     fn fill_state(&mut self, p: &Particles) -> Result<()> {
@@ -282,12 +307,12 @@ impl SphPair {
             if k < p.nlocal && !(s[0].is_finite() && s[1].is_finite()) {
                 return Err(UserError(format!(
                     "{}: atom {} has a state its equation of state cannot represent \
-                     (rho = {}, esph = {}{}): P/rho^2 = {}, c = {}",
+                     (rho = {:?}, esph = {:?}{}): P/rho^2 = {:?}, c = {:?}",
                     self.kind.label(),
                     p.tag.get(k).copied().unwrap_or(-1),
                     p.rho[k],
                     p.esph[k],
-                    if self.kind == PairKind::Lj { format!(", cv = {}", p.cv[k]) } else { String::new() },
+                    if self.kind == PairKind::Lj { format!(", cv = {:?}", p.cv[k]) } else { String::new() },
                     s[0],
                     s[1]
                 )));
@@ -307,6 +332,7 @@ impl SphPair {
         newton: bool,
         virial: VirialRequest,
     ) -> Result<()> {
+        self.check_owned(p)?;
         if self.kind == PairKind::HeatConduction {
             let tab = self.tables();
             if three_d {

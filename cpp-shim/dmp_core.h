@@ -10,6 +10,11 @@
 #include <stdlib.h>
 
 /**
+ * A `bond_style kv` instance, owned by its C++ `Bond`.
+ */
+typedef struct DmpBondKV DmpBondKV;
+
+/**
  * An SPH pair style instance, owned by its C++ `Pair`.
  */
 typedef struct DmpPair DmpPair;
@@ -92,6 +97,38 @@ typedef struct DmpIntegrate {
   double dtv;
 } DmpIntegrate;
 
+/**
+ * Per-atom arrays of local + ghost atoms for a bond style (`nall` entries of 3: LAMMPS'
+ * `x[0]`, `v[0]`, `f[0]` blocks). `v` may be null when no bond type has a dashpot.
+ */
+typedef struct DmpBondAtoms {
+  int nlocal;
+  int nall;
+  const double *x;
+  const double *v;
+  double *f;
+} DmpBondAtoms;
+
+/**
+ * Where to tally (LAMMPS' `Bond::energy`, `virial`, `eatom`, `vatom`); null members are not
+ * requested.
+ */
+typedef struct DmpBondTally {
+  double *energy;
+  /**
+   * 6 components
+   */
+  double *virial;
+  /**
+   * nall entries
+   */
+  double *eatom;
+  /**
+   * nall × 6
+   */
+  double *vatom;
+} DmpBondTally;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -146,6 +183,43 @@ bool dmp_fix_sph(int stage, const struct DmpIntegrate *a, struct DmpError *err);
  * Per-atom quantity of `compute sph/rho/atom` (0), `sph/e/atom` (1), `sph/t/atom` (2).
  */
 bool dmp_compute_sph_atom(int which, int nlocal, const int *mask, int groupbit, const double *rho, const double *esph, const double *cv, double *out, struct DmpError *err);
+
+struct DmpBondKV *dmp_bond_kv_new(void);
+
+void dmp_bond_kv_free(struct DmpBondKV *p);
+
+/**
+ * `bond_coeff N K r0 b`; `setflag`: LAMMPS' nbondtypes + 1 flags, marked for the types set.
+ */
+bool dmp_bond_kv_coeff(struct DmpBondKV *p, int nbondtypes, int narg, const char *const *arg, int *setflag, struct DmpError *err);
+
+/**
+ * Checks at `init_style`; `ghost_velocity` is LAMMPS' `comm->ghost_velocity`.
+ */
+bool dmp_bond_kv_init(struct DmpBondKV *p, int ghost_velocity, struct DmpError *err);
+
+/**
+ * The coefficients of bond type `btype` (false, outputs untouched, if it is not set).
+ */
+bool dmp_bond_kv_coefficients(const struct DmpBondKV *p, int btype, double *k, double *r0, double *b);
+
+/**
+ * Set bond types 1..=n from arrays of n entries each (`read_restart`).
+ */
+bool dmp_bond_kv_restore(struct DmpBondKV *p, int n, const double *k, const double *r0, const double *b, struct DmpError *err);
+
+/**
+ * One force evaluation over LAMMPS' bond list (`nbondlist` triples i1, i2, type at
+ * `bondlist`, i.e. `neighbor->bondlist[0]`); `newton` is LAMMPS' newton_bond.
+ */
+bool dmp_bond_kv_compute(struct DmpBondKV *p, const struct DmpBondAtoms *atoms, int nbondlist, const int *bondlist, int newton, const struct DmpBondTally *tally, struct DmpError *err);
+
+/**
+ * LAMMPS' `Bond::single` for bond type `btype` at squared distance `rsq`: the spring energy
+ * and `fforce` (force on atom 1 = fforce·Δx). `del` and `dv` (3 doubles each, Δx and Δv of
+ * the two atoms) may be null when no atoms are known; the dashpot then does not act.
+ */
+bool dmp_bond_kv_single(struct DmpBondKV *p, int btype, double rsq, const double *del, const double *dv, double *energy, double *fforce, struct DmpError *err);
 
 extern void dmp_shim_plugin_init(void *lmp, void *handle, void *regfunc);
 

@@ -6,6 +6,7 @@
 //  - dmp_register(LAMMPS*) for Python and other library users.
 // All three end in the same table of styles.
 #include "atom_vec_sph.h"
+#include "bond_kv.h"
 #include "compute_sph_atom.h"
 #include "dmp_shim.h"
 #include "fix_sph.h"
@@ -48,6 +49,11 @@ const PairEntry pairs[] = {
     {"sph/heatconduction", &create_pair<HEATCONDUCTION>},
 };
 
+struct BondEntry { const char *name; Force::BondCreator create; };
+const BondEntry bonds[] = {
+    {"kv", &create_bond_kv},
+};
+
 // fixes and computes, each under its name and its pre-2020 `meso` alias
 struct FixEntry { const char *name, *alias; Modify::FixCreator create; };
 const FixEntry fixes[] = {
@@ -80,6 +86,7 @@ int dmp::register_styles(LAMMPS *lmp)
 {
   int n = register_atom_styles(lmp);
   for (const auto &p : pairs) (*lmp->force->pair_map)[p.name] = p.create, n++;
+  for (const auto &b : bonds) (*lmp->force->bond_map)[b.name] = b.create, n++;
   for (const auto &f : fixes) {
     (*lmp->modify->fix_map)[f.name] = f.create;
     (*lmp->modify->fix_map)[f.alias] = f.create;
@@ -114,6 +121,13 @@ extern "C" void dmp_shim_plugin_init(void *lmp_, void *handle, void *regfunc_)
   p.style = "pair";
   p.info = "lammps-dmp SPH pair style";
   for (const auto &e : pairs) {
+    p.name = e.name;
+    p.creator.v1 = (lammpsplugin_factory1 *) e.create;
+    (*regfunc)(&p, lmp);
+  }
+  p.style = "bond";
+  p.info = "lammps-dmp Kelvin-Voigt bond style";
+  for (const auto &e : bonds) {
     p.name = e.name;
     p.creator.v1 = (lammpsplugin_factory1 *) e.create;
     (*regfunc)(&p, lmp);

@@ -122,14 +122,24 @@ impl<'a> Args<'a> {
 
     /// A type or type range (`2`, `*`, `2*`, `*3`, `1*3`) within 1..=ntypes.
     pub fn type_range(&self, k: usize, name: &str, ntypes: usize) -> Result<(usize, usize)> {
+        self.range_of(k, name, "an atom type", ntypes)
+    }
+
+    /// A bond type or range of bond types within 1..=nbondtypes, read as [`Self::type_range`].
+    pub fn bond_type_range(&self, k: usize, name: &str, nbondtypes: usize) -> Result<(usize, usize)> {
+        self.range_of(k, name, "a bond type", nbondtypes)
+    }
+
+    fn range_of(&self, k: usize, name: &str, what: &str, n: usize) -> Result<(usize, usize)> {
         let w = self.word(k);
-        parse_type_range(w, ntypes).ok_or_else(|| {
+        parse_type_range(w, n).ok_or_else(|| {
             self.error(format!(
-                "{} argument {} ({}) must be an atom type or type range within 1-{}, got '{}'",
+                "{} argument {} ({}) must be {} or type range within 1-{}, got '{}'",
                 self.command,
                 k + 1,
                 name,
-                ntypes,
+                what,
+                n,
                 w
             ))
         })

@@ -11,6 +11,8 @@ use std::ffi::{c_char, c_int, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use crate::args::UserError;
+use crate::bond::kv::{KelvinVoigt, KvCoeff};
+use crate::bond::{BondAtoms, EvTally, NoTally};
 use crate::integrate::{self, AtomQuantity, SphAtoms, Step};
 use crate::sph::pair::{PairKind, SphPair, VirialRequest};
 use crate::sph::{NeighborList, Particles, Rates};
@@ -457,6 +459,183 @@ pub extern "C" fn dmp_compute_sph_atom(
             return Err(UserError("lammps-dmp: the atom style lacks the SPH per-atom arrays".into()));
         }
         integrate::atom_quantity(q, slice(mask, n), groupbit, rho, esph, cv, slice_mut(out, n));
+        Ok(())
+    })
+}
+
+// ---------------------------------------------------------------------------------------
+// bond_style kv
+
+/// Per-atom arrays of local + ghost atoms for a bond style (`nall` entries of 3: LAMMPS'
+/// `x[0]`, `v[0]`, `f[0]` blocks). `v` may be null when no bond type has a dashpot.
+#[repr(C)]
+pub struct DmpBondAtoms {
+    pub nlocal: c_int,
+    pub nall: c_int,
+    pub x: *const f64,
+    pub v: *const f64,
+    pub f: *mut f64,
+}
+
+/// Where to tally (LAMMPS' `Bond::energy`, `virial`, `eatom`, `vatom`); null members are not
+/// requested.
+#[repr(C)]
+pub struct DmpBondTally {
+    pub energy: *mut f64,
+    /// 6 components
+    pub virial: *mut f64,
+    /// nall entries
+    pub eatom: *mut f64,
+    /// nall × 6
+    pub vatom: *mut f64,
+}
+
+/// A `bond_style kv` instance, owned by its C++ `Bond`.
+pub struct DmpBondKV(KelvinVoigt);
+
+fn bond_kv_ref<'a>(p: *mut DmpBondKV) -> Result<&'a mut KelvinVoigt, UserError> {
+    if p.is_null() {
+        return Err(UserError("lammps-dmp: bond style used before it was created".into()));
+    }
+    // SAFETY: p came from dmp_bond_kv_new and is owned by one C++ Bond.
+    Ok(unsafe { &mut (*p).0 })
+}
+
+#[no_mangle]
+pub extern "C" fn dmp_bond_kv_new() -> *mut DmpBondKV {
+    Box::into_raw(Box::new(DmpBondKV(KelvinVoigt::new())))
+}
+
+#[no_mangle]
+pub extern "C" fn dmp_bond_kv_free(p: *mut DmpBondKV) {
+    if !p.is_null() {
+        // SAFETY: p came from dmp_bond_kv_new and is freed once, by its owner.
+        drop(unsafe { Box::from_raw(p) });
+    }
+}
+
+/// `bond_coeff N K r0 b`; `setflag`: LAMMPS' nbondtypes + 1 flags, marked for the types set.
+#[no_mangle]
+pub extern "C" fn dmp_bond_kv_coeff(
+    p: *mut DmpBondKV,
+    nbondtypes: c_int,
+    narg: c_int,
+    arg: *const *const c_char,
+    setflag: *mut c_int,
+    err: *mut DmpError,
+) -> bool {
+    guard(err, || {
+        let n = nbondtypes.max(0) as usize;
+        bond_kv_ref(p)?.coeff(n, &words(narg, arg)?, slice_mut(setflag, n + 1))
+    })
+}
+
+/// Checks at `init_style`; `ghost_velocity` is LAMMPS' `comm->ghost_velocity`.
+#[no_mangle]
+pub extern "C" fn dmp_bond_kv_init(p: *mut DmpBondKV, ghost_velocity: c_int, err: *mut DmpError) -> bool {
+    guard(err, || bond_kv_ref(p)?.init(ghost_velocity != 0))
+}
+
+/// The coefficients of bond type `btype` (false, outputs untouched, if it is not set).
+#[no_mangle]
+pub extern "C" fn dmp_bond_kv_coefficients(p: *const DmpBondKV, btype: c_int, k: *mut f64, r0: *mut f64, b: *mut f64) -> bool {
+    if p.is_null() || k.is_null() || r0.is_null() || b.is_null() {
+        return false;
+    }
+    // SAFETY: p came from dmp_bond_kv_new; k, r0, b point to one double each.
+    unsafe {
+        match (*p).0.coefficients(btype.max(0) as usize) {
+            Some(c) => {
+                (*k, *r0, *b) = (c.k, c.r0, c.b);
+                true
+            }
+            None => false,
+        }
+    }
+}
+
+/// Set bond types 1..=n from arrays of n entries each (`read_restart`).
+#[no_mangle]
+pub extern "C" fn dmp_bond_kv_restore(
+    p: *mut DmpBondKV,
+    n: c_int,
+    k: *const f64,
+    r0: *const f64,
+    b: *const f64,
+    err: *mut DmpError,
+) -> bool {
+    guard(err, || {
+        let n = n.max(0) as usize;
+        let (k, r0, b) = (slice(k, n), slice(r0, n), slice(b, n));
+        if k.len() < n || r0.len() < n || b.len() < n {
+            return Err(UserError("lammps-dmp: bond_style kv restart arrays missing".into()));
+        }
+        let c: Vec<KvCoeff> = (0..n).map(|t| KvCoeff { k: k[t], r0: r0[t], b: b[t] }).collect();
+        bond_kv_ref(p)?.set_all(&c)
+    })
+}
+
+/// One force evaluation over LAMMPS' bond list (`nbondlist` triples i1, i2, type at
+/// `bondlist`, i.e. `neighbor->bondlist[0]`); `newton` is LAMMPS' newton_bond.
+#[no_mangle]
+pub extern "C" fn dmp_bond_kv_compute(
+    p: *mut DmpBondKV,
+    atoms: *const DmpBondAtoms,
+    nbondlist: c_int,
+    bondlist: *const c_int,
+    newton: c_int,
+    tally: *const DmpBondTally,
+    err: *mut DmpError,
+) -> bool {
+    guard(err, || {
+        let kv = bond_kv_ref(p)?;
+        // SAFETY: the shim passes valid structs for the duration of the call.
+        let (a, t) = unsafe { (&*atoms, &*tally) };
+        let nall = a.nall.max(0) as usize;
+        let view = BondAtoms { nlocal: a.nlocal.max(0) as usize, x: vec3(a.x, nall), v: vec3(a.v, nall) };
+        let f = vec3_mut(a.f, nall);
+        let bonds = slice(bondlist as *const [c_int; 3], nbondlist.max(0) as usize);
+        let newton = newton != 0;
+        if t.energy.is_null() && t.virial.is_null() && t.eatom.is_null() && t.vatom.is_null() {
+            return kv.compute(&view, f, bonds, newton, &mut NoTally);
+        }
+        let mut ev = EvTally {
+            nlocal: view.nlocal,
+            newton,
+            // SAFETY: energy points to one double, virial to 6, when not null.
+            energy: unsafe { t.energy.as_mut() },
+            virial: unsafe { (t.virial as *mut [f64; 6]).as_mut() },
+            eatom: (!t.eatom.is_null()).then(|| slice_mut(t.eatom, nall)),
+            vatom: (!t.vatom.is_null()).then(|| slice_mut(t.vatom as *mut [f64; 6], nall)),
+        };
+        kv.compute(&view, f, bonds, newton, &mut ev)
+    })
+}
+
+/// LAMMPS' `Bond::single` for bond type `btype` at squared distance `rsq`: the spring energy
+/// and `fforce` (force on atom 1 = fforce·Δx). `del` and `dv` (3 doubles each, Δx and Δv of
+/// the two atoms) may be null when no atoms are known; the dashpot then does not act.
+#[no_mangle]
+pub extern "C" fn dmp_bond_kv_single(
+    p: *mut DmpBondKV,
+    btype: c_int,
+    rsq: f64,
+    del: *const f64,
+    dv: *const f64,
+    energy: *mut f64,
+    fforce: *mut f64,
+    err: *mut DmpError,
+) -> bool {
+    guard(err, || {
+        let kv = bond_kv_ref(p)?;
+        let (d, w) = (slice(del, 3), slice(dv, 3));
+        let motion = (d.len() == 3 && w.len() == 3).then(|| ([d[0], d[1], d[2]], [w[0], w[1], w[2]]));
+        let (e, f) = kv.single(btype.max(0) as usize, rsq, motion)?;
+        // SAFETY: energy and fforce point to one double each of the caller's.
+        unsafe {
+            *energy = e;
+            *fforce = f;
+        }
         Ok(())
     })
 }

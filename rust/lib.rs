@@ -2,12 +2,14 @@
 //! Debian LAMMPS, loaded as a plugin.
 //!
 //! The physics lives in safe Rust modules that know nothing about LAMMPS' memory layout:
-//! [`sph`] (kernels, equations of state, the pair loops), [`integrate`] (the `fix sph`
-//! integrators), [`args`] (argument parsing with LAMMPS-style error messages).
+//! [`sph`] (kernels, equations of state, the pair loops), [`bond`] (bond styles: the
+//! Kelvin–Voigt bond `kv`), [`integrate`] (the `fix sph` integrators), [`args`] (argument
+//! parsing with LAMMPS-style error messages).
 //! [`ffi`] is the one thin module that holds every `extern "C"` entry and all `unsafe`:
 //! it turns LAMMPS' raw arrays into slices and results into status codes.
 
 pub mod args;
+pub mod bond;
 pub mod integrate;
 pub mod sph;
 pub mod tally;

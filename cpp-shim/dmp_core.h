@@ -153,14 +153,15 @@ bool dmp_pair_init(struct DmpPair *p, struct DmpError *err);
 bool dmp_pair_init_one(struct DmpPair *p, int i, int j, double *cut, struct DmpError *err);
 
 /**
- * One force evaluation; `dimension` 2 or 3, `newton` LAMMPS' newton_pair.
+ * One force evaluation; `cutsq` the style's (ntypes+1)² squared cutoffs as LAMMPS set them,
+ * `dimension` 2 or 3, `newton` LAMMPS' newton_pair.
  */
-bool dmp_pair_compute(struct DmpPair *p, const struct DmpAtoms *atoms, const struct DmpNeighList *list, int dimension, int newton, const struct DmpVirial *virial, struct DmpError *err);
+bool dmp_pair_compute(struct DmpPair *p, const struct DmpAtoms *atoms, const struct DmpNeighList *list, const double *cutsq, int dimension, int newton, const struct DmpVirial *virial, struct DmpError *err);
 
 /**
  * `sph/rhosum`: 1 if the density of the owned atoms was recomputed, 0 if not, -1 on error.
  */
-int dmp_pair_rho_sum(struct DmpPair *p, const struct DmpAtoms *atoms, const struct DmpNeighList *list, int dimension, int64_t ntimestep, struct DmpError *err);
+int dmp_pair_rho_sum(struct DmpPair *p, const struct DmpAtoms *atoms, const struct DmpNeighList *list, const double *cutsq, int dimension, int64_t ntimestep, struct DmpError *err);
 
 /**
  * Gather `width` values per atom, `src[list[k]*width ..]`, into `buf` (forward communication

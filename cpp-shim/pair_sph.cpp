@@ -49,6 +49,9 @@ void PairSPH::allocate()
   for (int i = 0; i <= n; i++)
     for (int j = 0; j <= n; j++) setflag[i][j] = 0;
   memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+  // Pair::init() or pair_style hybrid fill in the pairs this style computes; the rest stay 0
+  for (int i = 0; i <= n; i++)
+    for (int j = 0; j <= n; j++) cutsq[i][j] = 0.0;
 }
 
 void PairSPH::settings(int narg, char **arg)
@@ -98,6 +101,6 @@ void PairSPH::compute(int eflag, int vflag)
   DmpNeighList l = {list->inum, list->ilist, list->numneigh, list->firstneigh};
   DmpVirial v = {vflag_global ? virial : nullptr, (vflag_atom && vatom) ? vatom[0] : nullptr};
   DmpError err;
-  check(dmp_pair_compute(core, &a, &l, domain->dimension, force->newton_pair, &v, &err), err, false);
+  check(dmp_pair_compute(core, &a, &l, cutsq[0], domain->dimension, force->newton_pair, &v, &err), err, false);
   if (vflag_fdotr) virial_fdotr_compute();
 }

@@ -34,7 +34,7 @@ void PairSPHRhoSum::compute(int eflag, int vflag)
   DmpAtoms a = atoms_view(atom);
   DmpNeighList l = {list->inum, list->ilist, list->numneigh, list->firstneigh};
   DmpError err;
-  int did = dmp_pair_rho_sum(core, &a, &l, domain->dimension, update->ntimestep, &err);
+  int did = dmp_pair_rho_sum(core, &a, &l, cutsq[0], domain->dimension, update->ntimestep, &err);
   check(did >= 0, err, false);
   if (did) comm->forward_comm_pair(this);
 }

@@ -282,12 +282,14 @@ pub extern "C" fn dmp_pair_init_one(p: *mut DmpPair, i: c_int, j: c_int, cut: *m
     })
 }
 
-/// One force evaluation; `dimension` 2 or 3, `newton` LAMMPS' newton_pair.
+/// One force evaluation; `cutsq` the style's (ntypes+1)² squared cutoffs as LAMMPS set them,
+/// `dimension` 2 or 3, `newton` LAMMPS' newton_pair.
 #[no_mangle]
 pub extern "C" fn dmp_pair_compute(
     p: *mut DmpPair,
     atoms: *const DmpAtoms,
     list: *const DmpNeighList,
+    cutsq: *const f64,
     dimension: c_int,
     newton: c_int,
     virial: *const DmpVirial,
@@ -316,7 +318,9 @@ pub extern "C" fn dmp_pair_compute(
                 req.per_atom = Some(slice_mut(v.per_atom as *mut [f64; 6], nall));
             }
         }
-        pair.compute(&parts, &mut out, &raw_list(l, nall), dimension == 3, newton != 0, req)
+        let n1 = a.ntypes.max(0) as usize + 1;
+        let cutsq = slice(cutsq, n1 * n1);
+        pair.compute(&parts, &mut out, &raw_list(l, nall), cutsq, dimension == 3, newton != 0, req)
     })
 }
 
@@ -326,6 +330,7 @@ pub extern "C" fn dmp_pair_rho_sum(
     p: *mut DmpPair,
     atoms: *const DmpAtoms,
     list: *const DmpNeighList,
+    cutsq: *const f64,
     dimension: c_int,
     ntimestep: i64,
     err: *mut DmpError,
@@ -340,7 +345,9 @@ pub extern "C" fn dmp_pair_rho_sum(
         let typ = slice(a.type_, nall);
         let mass = slice(a.mass, a.ntypes.max(0) as usize + 1);
         let rho = slice_mut(a.rho, nall);
-        did = pair.rho_sum(x, typ, mass, rho, &raw_list(l, nall), dimension == 3, ntimestep);
+        let n1 = a.ntypes.max(0) as usize + 1;
+        let cutsq = slice(cutsq, n1 * n1);
+        did = pair.rho_sum(x, typ, mass, rho, &raw_list(l, nall), cutsq, dimension == 3, ntimestep)?;
         Ok(())
     });
     if !ok {

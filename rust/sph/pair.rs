@@ -72,7 +72,6 @@ pub struct SphPair {
     n: usize,
     set: Vec<bool>,
     cut: Vec<f64>,
-    cutsq: Vec<f64>,
     param: Vec<f64>,
     // per-type Tait parameters, set by the I range of `pair_coeff`
     rho0: Vec<f64>,
@@ -94,7 +93,6 @@ impl SphPair {
             n: 0,
             set: Vec::new(),
             cut: Vec::new(),
-            cutsq: Vec::new(),
             param: Vec::new(),
             rho0: Vec::new(),
             c0: Vec::new(),
@@ -133,7 +131,6 @@ impl SphPair {
         self.n = ntypes;
         self.set = vec![false; n2];
         self.cut = vec![0.0; n2];
-        self.cutsq = vec![0.0; n2];
         self.param = vec![0.0; n2];
         self.rho0 = vec![0.0; ntypes + 1];
         self.c0 = vec![0.0; ntypes + 1];
@@ -216,8 +213,6 @@ impl SphPair {
                 let m = self.idx(j, i);
                 self.cut[m] = self.cut[k];
                 self.param[m] = self.param[k];
-                self.cutsq[k] = self.cut[k] * self.cut[k];
-                self.cutsq[m] = self.cutsq[k];
                 if self.kind.has_per_type_eos() {
                     for t in [i, j] {
                         if !self.per_type[t] {
@@ -255,8 +250,36 @@ impl SphPair {
         Ok(self.cut[self.idx(a, b)])
     }
 
-    fn tables(&self) -> PairTables<'_> {
-        PairTables { n1: self.n + 1, cut: &self.cut, cutsq: &self.cutsq, param: &self.param }
+    /// The tables of the loops, with the squared cutoffs LAMMPS decided on: `Pair::init()` sets
+    /// cut² for every type pair, `pair_style hybrid` only for the pairs it maps to this style
+    /// (0 elsewhere, so `pair_coeff I J none` pairs do not interact).
+    fn tables<'a>(&'a self, cutsq: &'a [f64]) -> Result<PairTables<'a>> {
+        let n2 = (self.n + 1) * (self.n + 1);
+        if cutsq.len() != n2 {
+            return Err(UserError(format!(
+                "{}: lammps-dmp internal error: {} squared cutoffs for {} type pairs",
+                self.kind.label(),
+                cutsq.len(),
+                n2
+            )));
+        }
+        Ok(PairTables { n1: self.n + 1, cut: &self.cut, cutsq, param: &self.param })
+    }
+
+    /// cut² of every pair this style's coefficients set, 0 for the others: what `Pair::init()`
+    /// gives a style that is not a `hybrid` sub-style.
+    pub fn cutsq_of_set_pairs(&self) -> Vec<f64> {
+        let n1 = self.n + 1;
+        let mut c = vec![0.0; n1 * n1];
+        for i in 1..n1 {
+            for j in 1..n1 {
+                let k = if i <= j { self.idx(i, j) } else { self.idx(j, i) };
+                if self.set[k] {
+                    c[i * n1 + j] = self.cut[k] * self.cut[k];
+                }
+            }
+        }
+        c
     }
 
     /// Reject an owned atom of this style whose density or energy no SPH style can work with
@@ -323,18 +346,20 @@ impl SphPair {
     }
 
     /// One force evaluation of a force or heat style (not `sph/rhosum`, see [`Self::rho_sum`]).
+    #[allow(clippy::too_many_arguments)]
     pub fn compute<L: NeighborList>(
         &mut self,
         p: &Particles,
         out: &mut Rates,
         list: &L,
+        cutsq: &[f64],
         three_d: bool,
         newton: bool,
         virial: VirialRequest,
     ) -> Result<()> {
         self.check_owned(p)?;
         if self.kind == PairKind::HeatConduction {
-            let tab = self.tables();
+            let tab = self.tables(cutsq)?;
             if three_d {
                 loops::heat_conduction::<D3, L>(tab, p, out.desph, list, newton);
             } else {
@@ -346,7 +371,7 @@ impl SphPair {
             return Err(UserError("sph/rhosum computes density, not forces".into()));
         }
         self.fill_state(p)?;
-        let tab = PairTables { n1: self.n + 1, cut: &self.cut, cutsq: &self.cutsq, param: &self.param };
+        let tab = self.tables(cutsq)?;
         let state = &self.state[..];
         let want_virial = virial.global.is_some() || virial.per_atom.is_some();
         let mut vt = VirialTally { nlocal: p.nlocal, newton, global: virial.global, per_atom: virial.per_atom };
@@ -371,6 +396,7 @@ impl SphPair {
 
     /// `sph/rhosum`: recompute the density of the owned atoms when `ntimestep` is a multiple
     /// of nstep. Returns whether it did (the caller then updates the ghosts).
+    #[allow(clippy::too_many_arguments)]
     pub fn rho_sum<L: NeighborList>(
         &self,
         x: &[[f64; 3]],
@@ -378,19 +404,20 @@ impl SphPair {
         mass: &[f64],
         rho: &mut [f64],
         list: &L,
+        cutsq: &[f64],
         three_d: bool,
         ntimestep: i64,
-    ) -> bool {
+    ) -> Result<bool> {
         if self.nstep == 0 || ntimestep % self.nstep != 0 {
-            return false;
+            return Ok(false);
         }
-        let tab = self.tables();
+        let tab = self.tables(cutsq)?;
         if three_d {
             loops::rho_sum::<D3, L>(tab, x, typ, mass, rho, list);
         } else {
             loops::rho_sum::<D2, L>(tab, x, typ, mass, rho, list);
         }
-        true
+        Ok(true)
     }
 }
 

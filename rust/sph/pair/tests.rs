@@ -86,7 +86,8 @@ fn eval(pair: &mut SphPair, c: &Cloud, list: &OwnedList, three_d: bool) -> Out {
     let n = c.x.len();
     let mut o = Out { f: vec![[0.0; 3]; n], drho: vec![0.0; n], desph: vec![0.0; n] };
     let mut rates = Rates { f: &mut o.f, drho: &mut o.drho, desph: &mut o.desph };
-    pair.compute(&c.particles(), &mut rates, list, three_d, true, VirialRequest::default()).unwrap();
+    let cutsq = pair.cutsq_of_set_pairs();
+    pair.compute(&c.particles(), &mut rates, list, &cutsq, three_d, true, VirialRequest::default()).unwrap();
     o
 }
 
@@ -249,12 +250,13 @@ fn rho_sum_of_a_lattice_is_its_density() {
         let mut rho = vec![0.0; c.x.len()];
         let centre = if three_d { (n * n * n) / 2 } else { (n * n) / 2 };
         let list = c.full_list();
-        assert!(p.rho_sum(&c.x, &c.typ, &c.mass, &mut rho, &list, three_d, 4));
+        let cutsq = p.cutsq_of_set_pairs();
+        assert!(p.rho_sum(&c.x, &c.typ, &c.mass, &mut rho, &list, &cutsq, three_d, 4).unwrap());
         let expected = m / a.powi(if three_d { 3 } else { 2 });
         assert_relative_eq!(rho[centre], expected, max_relative = 2e-3);
         // nstep = 3: not on step 4
         let p3 = style(PairKind::RhoSum, 1, &[&["1", "1", "0.35"]], &["3"]);
-        assert!(!p3.rho_sum(&c.x, &c.typ, &c.mass, &mut rho, &list, three_d, 4));
+        assert!(!p3.rho_sum(&c.x, &c.typ, &c.mass, &mut rho, &list, &cutsq, three_d, 4).unwrap());
     }
 }
 
@@ -267,7 +269,8 @@ fn a_state_the_eos_cannot_represent_names_the_atom() {
     let n = 3;
     let (mut f, mut dr, mut de) = (vec![[0.0; 3]; n], vec![0.0; n], vec![0.0; n]);
     let mut rates = Rates { f: &mut f, drho: &mut dr, desph: &mut de };
-    let e = p.compute(&c.particles(), &mut rates, &c.half_list(), false, true, VirialRequest::default()).unwrap_err();
+    let cutsq = p.cutsq_of_set_pairs();
+    let e = p.compute(&c.particles(), &mut rates, &c.half_list(), &cutsq, false, true, VirialRequest::default()).unwrap_err();
     assert!(e.0.contains("pair_style sph/idealgas: atom 42"), "{}", e.0);
     assert!(e.0.contains("esph = -1"), "{}", e.0);
 }
@@ -311,7 +314,9 @@ fn tables_are_mirrored_at_init() {
         &[],
     );
     assert_eq!(p.init_one(2, 1).unwrap(), 0.6);
-    let t = p.tables();
+    let cutsq = p.cutsq_of_set_pairs();
+    let t = p.tables(&cutsq).unwrap();
     assert_eq!(t.param[2 * 3 + 1], 0.2);
     assert_eq!(t.cutsq[2 * 3 + 1], 0.36);
+    assert!(p.tables(&cutsq[1..]).is_err());
 }

@@ -95,6 +95,7 @@ typedef struct DmpIntegrate {
   const double *rmass;
   double dtf;
   double dtv;
+  double dth;
 } DmpIntegrate;
 
 /**

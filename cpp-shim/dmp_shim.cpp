@@ -33,7 +33,7 @@ DmpAtoms atoms_view(Atom *atom)
   return a;
 }
 
-DmpIntegrate integrate_view(Atom *atom, int nlocal, int groupbit, double dtf, double dtv)
+DmpIntegrate integrate_view(Atom *atom, int nlocal, int groupbit, double dtf, double dtv, double dth)
 {
   DmpIntegrate a;
   a.nlocal = nlocal;
@@ -53,6 +53,7 @@ DmpIntegrate integrate_view(Atom *atom, int nlocal, int groupbit, double dtf, do
   a.rmass = atom->rmass_flag ? atom->rmass : nullptr;
   a.dtf = dtf;
   a.dtv = dtv;
+  a.dth = dth;
   return a;
 }
 

@@ -15,7 +15,8 @@ namespace dmp {
 
 // Views of LAMMPS' per-atom arrays for one call into Rust.
 DmpAtoms atoms_view(LAMMPS_NS::Atom *atom);
-DmpIntegrate integrate_view(LAMMPS_NS::Atom *atom, int nlocal, int groupbit, double dtf, double dtv);
+DmpIntegrate integrate_view(LAMMPS_NS::Atom *atom, int nlocal, int groupbit, double dtf, double dtv,
+                            double dth);
 
 // Register every style and command of the package in this LAMMPS instance.
 // Returns the number of registry entries made.

@@ -51,7 +51,7 @@ void FixSPH::stage(int which)
 {
   int nlocal = atom->nlocal;
   if (igroup == atom->firstgroup) nlocal = atom->nfirst;
-  DmpIntegrate view = integrate_view(atom, nlocal, groupbit, dtf, dtv);
+  DmpIntegrate view = integrate_view(atom, nlocal, groupbit, dtf, dtv, 0.5 * dtv);
   DmpError err;
   if (!dmp_fix_sph(which, &view, &err)) error->one(FLERR, err.text);
 }

@@ -82,6 +82,7 @@ pub struct DmpIntegrate {
     pub rmass: *const f64,
     pub dtf: f64,
     pub dtv: f64,
+    pub dth: f64,
 }
 
 /// An SPH pair style instance, owned by its C++ `Pair`.
@@ -422,7 +423,7 @@ pub extern "C" fn dmp_fix_sph(stage: c_int, a: *const DmpIntegrate, err: *mut Dm
         // SAFETY: the shim passes a valid struct for the duration of the call.
         let a = unsafe { &*a };
         let mut atoms = sph_atoms(a);
-        let s = Step { dtf: a.dtf, dtv: a.dtv };
+        let s = Step { dtf: a.dtf, dtv: a.dtv, dth: a.dth };
         match stage {
             0 => integrate::sph_setup(&mut atoms, a.groupbit),
             1 => integrate::sph_initial(&mut atoms, a.groupbit, s),

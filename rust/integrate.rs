@@ -34,11 +34,13 @@ impl SphAtoms<'_> {
     }
 }
 
-/// Time-step factors: `dtf` = ½ Δt (force-to-velocity units included), `dtv` = Δt.
+/// Time-step factors: `dtf` = ½ Δt · ftm2v (the kick: force/mass to velocity in the deck's
+/// units), `dtv` = Δt, `dth` = ½ Δt (the half step of ρ and E, whose rates need no conversion).
 #[derive(Clone, Copy, Debug)]
 pub struct Step {
     pub dtf: f64,
     pub dtv: f64,
+    pub dth: f64,
 }
 
 /// First half of the step for the atoms of `groupbit`: E and ρ by a half step, v by a half
@@ -49,8 +51,8 @@ pub fn sph_initial(a: &mut SphAtoms, groupbit: i32, s: Step) {
             continue;
         }
         let dtfm = s.dtf / a.mass_of(i);
-        a.esph[i] += s.dtf * a.desph[i];
-        a.rho[i] += s.dtf * a.drho[i];
+        a.esph[i] += s.dth * a.desph[i];
+        a.rho[i] += s.dth * a.drho[i];
         for k in 0..3 {
             a.vest[i][k] = a.v[i][k] + 2.0 * dtfm * a.f[i][k];
             a.v[i][k] += dtfm * a.f[i][k];
@@ -69,8 +71,8 @@ pub fn sph_final(a: &mut SphAtoms, groupbit: i32, s: Step) {
         for k in 0..3 {
             a.v[i][k] += dtfm * a.f[i][k];
         }
-        a.esph[i] += s.dtf * a.desph[i];
-        a.rho[i] += s.dtf * a.drho[i];
+        a.esph[i] += s.dth * a.desph[i];
+        a.rho[i] += s.dth * a.drho[i];
     }
 }
 
@@ -89,8 +91,8 @@ pub fn stationary_half(a: &mut SphAtoms, groupbit: i32, s: Step) {
         if a.mask[i] & groupbit == 0 {
             continue;
         }
-        a.esph[i] += s.dtf * a.desph[i];
-        a.rho[i] += s.dtf * a.drho[i];
+        a.esph[i] += s.dth * a.desph[i];
+        a.rho[i] += s.dth * a.drho[i];
     }
 }
 
@@ -146,7 +148,7 @@ mod tests {
         let typ = [1];
         let mass = [0.0, 2.0];
         let dt = 0.01;
-        let s = Step { dtf: 0.5 * dt, dtv: dt };
+        let s = Step { dtf: 0.5 * dt, dtv: dt, dth: 0.5 * dt };
         let n = 100;
         for _ in 0..n {
             let mut a = SphAtoms {
@@ -174,8 +176,8 @@ mod tests {
             mask: &mask, x: &mut x, v: &mut v, f: &f, vest: &mut vest, rho: &mut rho, drho: &drho,
             esph: &mut e, desph: &de, typ: &[1], mass: &[0.0, 1.0], rmass: &[],
         };
-        sph_initial(&mut a, 1, Step { dtf: 0.5, dtv: 1.0 });
-        stationary_half(&mut a, 1, Step { dtf: 0.5, dtv: 1.0 });
+        sph_initial(&mut a, 1, Step { dtf: 0.5, dtv: 1.0, dth: 0.5 });
+        stationary_half(&mut a, 1, Step { dtf: 0.5, dtv: 1.0, dth: 0.5 });
         assert_eq!((x[0], rho[0], e[0]), ([0.0; 3], 1.0, 1.0));
     }
 

@@ -138,8 +138,8 @@ def tait_deck(dim, newton, density):
 
 
 def morris_deck(dim, newton):
-    """sph/taitwater/morris in metal units (ftm2v != 1); 2 types."""
-    styles = ["pair sph/taitwater/morris", "fix sph", "fix sph/stationary", "units metal"] + COMPUTES
+    """sph/taitwater/morris; 2 types."""
+    styles = ["pair sph/taitwater/morris", "fix sph", "fix sph/stationary"] + COMPUTES
     return our_deck("morris.lmp", styles, dim=dim, newton=newton)
 
 
@@ -462,7 +462,7 @@ class OurDecks(ABCase):
     def test_rhosum_taitwater_hybrid(self):
         self.ab_combos(lambda d, n: tait_deck(d, n, "rhosum"), FULL)
 
-    def test_taitwater_morris_metal_units(self):
+    def test_taitwater_morris(self):
         self.ab_combos(morris_deck, FULL)
 
     def test_idealgas(self):

@@ -13,5 +13,6 @@ pub mod bond;
 pub mod integrate;
 pub mod sph;
 pub mod tally;
+pub mod vec3;
 
 pub mod ffi;

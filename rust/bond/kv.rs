@@ -8,6 +8,7 @@
 
 use super::{BondAtoms, BondTally};
 use crate::args::{Args, Bound, Result, UserError};
+use crate::vec3::{dot, sub};
 
 /// How the style names itself in error messages.
 pub const STYLE: &str = "bond_style kv";
@@ -55,16 +56,6 @@ pub fn kelvin_voigt_force(c: &KvCoeff, r: f64, del_dot_dv: f64) -> f64 {
     } else {
         0.0
     }
-}
-
-#[inline(always)]
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-#[inline(always)]
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// One instance of `bond_style kv`: the coefficients per bond type.

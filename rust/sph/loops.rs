@@ -10,6 +10,7 @@ use super::kernel::Dim;
 use super::{NeighborList, Particles, Rates, NEIGHMASK};
 use crate::sph::eos::lennard_jones_lrc;
 use crate::tally::Tally;
+use crate::vec3::{dot, sub};
 
 /// Type-pair tables, row-major over (ntypes + 1)², mirrored: `at(i, j) == at(j, i)`.
 #[derive(Clone, Copy)]
@@ -28,14 +29,34 @@ impl PairTables<'_> {
     }
 }
 
-#[inline(always)]
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+/// A neighbour j of atom i within the cutoff of their type pair, with the Lucy kernel's
+/// (1/r) dW/dr there.
+struct Near {
+    j: usize,
+    jtype: usize,
+    /// index of the type pair in the tables
+    k: usize,
+    del: [f64; 3],
+    rsq: f64,
+    h: f64,
+    wfd: f64,
 }
 
+/// The neighbour `jraw` of the atom at `xi` (type `itype`), if it is within the cutoff.
 #[inline(always)]
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+fn near<D: Dim>(tab: &PairTables, x: &[[f64; 3]], typ: &[i32], xi: [f64; 3], itype: usize, jraw: i32) -> Option<Near> {
+    let j = (jraw & NEIGHMASK) as usize;
+    let del = sub(xi, x[j]);
+    let rsq = dot(del, del);
+    let jtype = typ[j] as usize;
+    let k = tab.idx(itype, jtype);
+    if rsq >= tab.cutsq[k] {
+        return None;
+    }
+    let h = tab.cut[k];
+    let ih = 1.0 / h;
+    let wfd = D::lucy_fd(h, rsq.sqrt(), ih, ih * ih);
+    Some(Near { j, jtype, k, del, rsq, h, wfd })
 }
 
 /// Momentum, continuity and energy equations with Monaghan's artificial viscosity
@@ -65,19 +86,10 @@ pub fn monaghan<D: Dim, T: Tally, L: NeighborList, const LJ_LRC: bool>(
         let imass = p.mass[itype];
         let [fi, ci] = state[i];
         for &jraw in list.neighbors(i) {
-            let j = (jraw & NEIGHMASK) as usize;
-            let del = sub(xi, p.x[j]);
-            let rsq = dot(del, del);
-            let jtype = p.typ[j] as usize;
-            let k = tab.idx(itype, jtype);
-            if rsq >= tab.cutsq[k] {
+            let Some(Near { j, jtype, k, del, rsq, h, wfd }) = near::<D>(&tab, p.x, p.typ, xi, itype, jraw) else {
                 continue;
-            }
+            };
             let jmass = p.mass[jtype];
-            let h = tab.cut[k];
-            let ih = 1.0 / h;
-            let ihsq = ih * ih;
-            let wfd = D::lucy_fd(h, rsq.sqrt(), ih, ihsq);
             let [mut fj, cj] = state[j];
             let mut fi = fi;
             if LJ_LRC {
@@ -135,19 +147,10 @@ pub fn morris<D: Dim, T: Tally, L: NeighborList>(
         let imass = p.mass[itype];
         let fi = state[i][0];
         for &jraw in list.neighbors(i) {
-            let j = (jraw & NEIGHMASK) as usize;
-            let del = sub(xi, p.x[j]);
-            let rsq = dot(del, del);
-            let jtype = p.typ[j] as usize;
-            let k = tab.idx(itype, jtype);
-            if rsq >= tab.cutsq[k] {
+            let Some(Near { j, jtype, k, del, wfd, .. }) = near::<D>(&tab, p.x, p.typ, xi, itype, jraw) else {
                 continue;
-            }
+            };
             let jmass = p.mass[jtype];
-            let h = tab.cut[k];
-            let ih = 1.0 / h;
-            let ihsq = ih * ih;
-            let wfd = D::lucy_fd(h, rsq.sqrt(), ih, ihsq);
             let fj = state[j][0];
             let vel = sub(vi, p.v[j]);
             let dvdr = dot(del, vel);
@@ -192,19 +195,10 @@ pub fn heat_conduction<D: Dim, L: NeighborList>(
         let itype = p.typ[i] as usize;
         let imass = p.mass[itype];
         for &jraw in list.neighbors(i) {
-            let j = (jraw & NEIGHMASK) as usize;
-            let del = sub(xi, p.x[j]);
-            let rsq = dot(del, del);
-            let jtype = p.typ[j] as usize;
-            let k = tab.idx(itype, jtype);
-            if rsq >= tab.cutsq[k] {
+            let Some(Near { j, jtype, k, wfd, .. }) = near::<D>(&tab, p.x, p.typ, xi, itype, jraw) else {
                 continue;
-            }
+            };
             let jmass = p.mass[jtype];
-            let h = tab.cut[k];
-            let ih = 1.0 / h;
-            let ihsq = ih * ih;
-            let wfd = D::lucy_fd(h, rsq.sqrt(), ih, ihsq);
             let mut de = 2.0 * imass * jmass / (imass + jmass);
             de *= (p.rho[i] + p.rho[j]) / (p.rho[i] * p.rho[j]);
             de *= tab.param[k] * (p.esph[i] - p.esph[j]) * wfd;

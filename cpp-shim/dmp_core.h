@@ -15,6 +15,11 @@
 typedef struct DmpBondKV DmpBondKV;
 
 /**
+ * A `pair_style sph/heatgasliquid` instance, owned by its C++ `Pair`.
+ */
+typedef struct DmpHeatGasLiquid DmpHeatGasLiquid;
+
+/**
  * An SPH pair style instance, owned by its C++ `Pair`.
  */
 typedef struct DmpPair DmpPair;
@@ -136,7 +141,7 @@ extern "C" {
 
 /**
  * Create a pair style: kind 0 sph/taitwater, 1 sph/taitwater/morris, 2 sph/idealgas,
- * 3 sph/lj, 4 sph/rhosum, 5 sph/heatconduction. Null for an unknown kind.
+ * 3 sph/lj, 4 sph/rhosum, 5 sph/heatconduction, 6 sph/nasgliquid. Null for an unknown kind.
  */
 struct DmpPair *dmp_pair_new(int kind);
 
@@ -186,6 +191,13 @@ bool dmp_fix_sph(int stage, const struct DmpIntegrate *a, struct DmpError *err);
  */
 bool dmp_compute_sph_atom(int which, int nlocal, const int *mask, int groupbit, const double *rho, const double *esph, const double *cv, double *out, struct DmpError *err);
 
+/**
+ * `compute sph/nasg/atom`: pressure and NASG temperature of the `nlocal` owned atoms, written
+ * to `out` (nlocal × 2, row-major), with the coefficients of the `sph/nasgliquid` instance `p`;
+ * 0 outside the group `groupbit`. `mass`: per-type masses, ntypes + 1 entries.
+ */
+bool dmp_compute_nasg_atom(struct DmpPair *p, int nlocal, const int *mask, int groupbit, const int *type_, const double *rho, const double *esph, const double *mass, int ntypes, double *out, struct DmpError *err);
+
 struct DmpBondKV *dmp_bond_kv_new(void);
 
 void dmp_bond_kv_free(struct DmpBondKV *p);
@@ -222,6 +234,43 @@ bool dmp_bond_kv_compute(struct DmpBondKV *p, const struct DmpBondAtoms *atoms, 
  * the two atoms) may be null when no atoms are known; the dashpot then does not act.
  */
 bool dmp_bond_kv_single(struct DmpBondKV *p, int btype, double rsq, const double *del, const double *dv, double *energy, double *fforce, struct DmpError *err);
+
+struct DmpHeatGasLiquid *dmp_heatgasliquid_new(void);
+
+void dmp_heatgasliquid_free(struct DmpHeatGasLiquid *p);
+
+/**
+ * `pair_style sph/heatgasliquid args...`; `ntypes` 0 when no simulation box exists yet.
+ */
+bool dmp_heatgasliquid_settings(struct DmpHeatGasLiquid *p, int ntypes, int narg, const char *const *arg, struct DmpError *err);
+
+/**
+ * `pair_coeff I J h`; `setflag`: LAMMPS' (ntypes+1)² block, marked for the pairs this line sets.
+ */
+bool dmp_heatgasliquid_coeff(struct DmpHeatGasLiquid *p, int ntypes, int narg, const char *const *arg, int *setflag, struct DmpError *err);
+
+bool dmp_heatgasliquid_init(struct DmpHeatGasLiquid *p, struct DmpError *err);
+
+bool dmp_heatgasliquid_init_one(struct DmpHeatGasLiquid *p, int i, int j, double *cut, struct DmpError *err);
+
+/**
+ * The smallest density of this rank's owned atoms of each type the style acts on, into
+ * `rho_min` (ntypes + 1 entries, +inf where there are none), for the caller's MPI_MIN.
+ */
+bool dmp_heatgasliquid_rho_min(struct DmpHeatGasLiquid *p, const struct DmpAtoms *atoms, double *rho_min, struct DmpError *err);
+
+/**
+ * The time-step check at setup: 1 and a message in `warning` when `dt` exceeds the
+ * explicit-diffusion estimate (from the global per-type `rho_min` and the per-type `mass`,
+ * ntypes + 1 entries each), 0 when it does not, -1 and `err` on failure.
+ */
+int dmp_heatgasliquid_dt_check(struct DmpHeatGasLiquid *p, int ntypes, const double *rho_min, const double *mass, double dt, struct DmpError *warning, struct DmpError *err);
+
+/**
+ * One evaluation: adds the heat exchange to `desph`; `cutsq` the style's (ntypes+1)² squared
+ * cutoffs as LAMMPS set them, `dimension` 2 or 3, `newton` LAMMPS' newton_pair.
+ */
+bool dmp_heatgasliquid_compute(struct DmpHeatGasLiquid *p, const struct DmpAtoms *atoms, const struct DmpNeighList *list, const double *cutsq, int dimension, int newton, struct DmpError *err);
 
 extern void dmp_shim_plugin_init(void *lmp, void *handle, void *regfunc);
 

@@ -12,6 +12,8 @@
 #include "neigh_request.h"
 #include "neighbor.h"
 
+#include <cstring>
+
 using namespace LAMMPS_NS;
 using namespace dmp;
 
@@ -84,6 +86,12 @@ void PairSPH::init_style()
   DmpError err;
   check(dmp_pair_init(core, &err), err);
   request_list(false);
+}
+
+void *PairSPH::extract(const char *str, int &dim)
+{
+  dim = 0;
+  return (strcmp(str, "dmp_pair") == 0) ? (void *) core : nullptr;
 }
 
 double PairSPH::init_one(int i, int j)

@@ -1,5 +1,5 @@
 // lammps-dmp: the SPH force and heat pair styles sph/taitwater, sph/taitwater/morris,
-// sph/idealgas, sph/lj and sph/heatconduction. They share all their LAMMPS plumbing, so one
+// sph/idealgas, sph/lj, sph/heatconduction and sph/nasgliquid. They share all their LAMMPS plumbing, so one
 // class serves them; which physics runs is the Rust core's choice (DmpPair's kind).
 #ifndef DMP_PAIR_SPH_H
 #define DMP_PAIR_SPH_H
@@ -15,7 +15,8 @@ enum PairKindCode {
   IDEALGAS = 2,
   LJ = 3,
   RHOSUM = 4,
-  HEATCONDUCTION = 5
+  HEATCONDUCTION = 5,
+  NASGLIQUID = 6
 };
 
 class PairSPH : public LAMMPS_NS::Pair {
@@ -27,6 +28,8 @@ class PairSPH : public LAMMPS_NS::Pair {
   void coeff(int narg, char **arg) override;
   void init_style() override;
   double init_one(int i, int j) override;
+  // "dmp_pair": the Rust core, for computes that evaluate this style's equation of state
+  void *extract(const char *str, int &dim) override;
 
  protected:
   DmpPair *core;

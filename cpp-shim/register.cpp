@@ -8,9 +8,11 @@
 #include "atom_vec_sph.h"
 #include "bond_kv.h"
 #include "compute_sph_atom.h"
+#include "compute_sph_nasg_atom.h"
 #include "dmp_shim.h"
 #include "fix_sph.h"
 #include "pair_sph.h"
+#include "pair_sph_heatgasliquid.h"
 #include "pair_sph_rhosum.h"
 #include "plugin_command.h"
 
@@ -38,6 +40,7 @@ template <> Pair *create_pair<IDEALGAS>(LAMMPS *lmp) { return new PairSPH(lmp, I
 template <> Pair *create_pair<LJ>(LAMMPS *lmp) { return new PairSPH(lmp, LJ, "pair_style sph/lj"); }
 template <> Pair *create_pair<RHOSUM>(LAMMPS *lmp) { return new PairSPHRhoSum(lmp); }
 template <> Pair *create_pair<HEATCONDUCTION>(LAMMPS *lmp) { return new PairSPH(lmp, HEATCONDUCTION, "pair_style sph/heatconduction"); }
+template <> Pair *create_pair<NASGLIQUID>(LAMMPS *lmp) { return new PairSPH(lmp, NASGLIQUID, "pair_style sph/nasgliquid"); }
 
 struct PairEntry { const char *name; Force::PairCreator create; };
 const PairEntry pairs[] = {
@@ -47,6 +50,8 @@ const PairEntry pairs[] = {
     {"sph/lj", &create_pair<LJ>},
     {"sph/rhosum", &create_pair<RHOSUM>},
     {"sph/heatconduction", &create_pair<HEATCONDUCTION>},
+    {"sph/heatgasliquid", &create_pair_sph_heatgasliquid},
+    {"sph/nasgliquid", &create_pair<NASGLIQUID>},
 };
 
 struct BondEntry { const char *name; Force::BondCreator create; };
@@ -54,7 +59,8 @@ const BondEntry bonds[] = {
     {"kv", &create_bond_kv},
 };
 
-// fixes and computes, each under its name and its pre-2020 `meso` alias
+// fixes and computes, each under its name and its pre-2020 `meso` alias (null: none, for
+// styles that are newer than the rename)
 struct FixEntry { const char *name, *alias; Modify::FixCreator create; };
 const FixEntry fixes[] = {
     {"sph", "meso", &create_fix_sph},
@@ -66,6 +72,7 @@ const ComputeEntry computes[] = {
     {"sph/rho/atom", "meso/rho/atom", &create_compute_sph_rho_atom},
     {"sph/e/atom", "meso/e/atom", &create_compute_sph_e_atom},
     {"sph/t/atom", "meso/t/atom", &create_compute_sph_t_atom},
+    {"sph/nasg/atom", nullptr, &create_compute_sph_nasg_atom},
 };
 
 const char *const atom_styles[] = {"sph", "meso"};
@@ -93,9 +100,8 @@ int dmp::register_styles(LAMMPS *lmp)
     n += 2;
   }
   for (const auto &c : computes) {
-    (*lmp->modify->compute_map)[c.name] = c.create;
-    (*lmp->modify->compute_map)[c.alias] = c.create;
-    n += 2;
+    (*lmp->modify->compute_map)[c.name] = c.create, n++;
+    if (c.alias) (*lmp->modify->compute_map)[c.alias] = c.create, n++;
   }
   // a LAMMPS with the PLUGIN package keeps its own plugin command
   if (lmp->input->command_map->find("plugin") == lmp->input->command_map->end()) {
@@ -145,6 +151,7 @@ extern "C" void dmp_shim_plugin_init(void *lmp_, void *handle, void *regfunc_)
   p.info = "lammps-dmp SPH compute";
   for (const auto &e : computes) {
     for (const char *name : {e.name, e.alias}) {
+      if (!name) continue;
       p.name = name;
       p.creator.v2 = (lammpsplugin_factory2 *) e.create;
       (*regfunc)(&p, lmp);

@@ -29,6 +29,8 @@ pub enum Bound {
     Any,
     Positive,
     NonNegative,
+    /// strictly greater than the value (e.g. a heat capacity ratio > 1)
+    Above(f64),
 }
 
 impl Bound {
@@ -37,13 +39,15 @@ impl Bound {
             Bound::Any => true,
             Bound::Positive => v > 0.0,
             Bound::NonNegative => v >= 0.0,
+            Bound::Above(lo) => v > lo,
         }
     }
-    fn describe(self) -> &'static str {
+    fn describe(self) -> String {
         match self {
-            Bound::Any => "a number",
-            Bound::Positive => "a number > 0",
-            Bound::NonNegative => "a number >= 0",
+            Bound::Any => "a number".into(),
+            Bound::Positive => "a number > 0".into(),
+            Bound::NonNegative => "a number >= 0".into(),
+            Bound::Above(lo) => format!("a number > {lo}"),
         }
     }
 }

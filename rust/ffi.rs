@@ -14,6 +14,7 @@ use crate::args::UserError;
 use crate::bond::kv::{KelvinVoigt, KvCoeff};
 use crate::bond::{BondAtoms, EvTally, NoTally};
 use crate::integrate::{self, AtomQuantity, SphAtoms, Step};
+use crate::sph::heatgasliquid::HeatGasLiquid;
 use crate::sph::pair::{PairKind, SphPair, VirialRequest};
 use crate::sph::{NeighborList, Particles, Rates};
 
@@ -229,7 +230,7 @@ fn pair_ref<'a>(p: *mut DmpPair) -> Result<&'a mut SphPair, UserError> {
 // SPH pair styles
 
 /// Create a pair style: kind 0 sph/taitwater, 1 sph/taitwater/morris, 2 sph/idealgas,
-/// 3 sph/lj, 4 sph/rhosum, 5 sph/heatconduction. Null for an unknown kind.
+/// 3 sph/lj, 4 sph/rhosum, 5 sph/heatconduction, 6 sph/nasgliquid. Null for an unknown kind.
 #[no_mangle]
 pub extern "C" fn dmp_pair_new(kind: c_int) -> *mut DmpPair {
     let Some(&k) = usize::try_from(kind).ok().and_then(|k| PairKind::ALL.get(k)) else {
@@ -471,6 +472,36 @@ pub extern "C" fn dmp_compute_sph_atom(
     })
 }
 
+/// `compute sph/nasg/atom`: pressure and NASG temperature of the `nlocal` owned atoms, written
+/// to `out` (nlocal × 2, row-major), with the coefficients of the `sph/nasgliquid` instance `p`;
+/// 0 outside the group `groupbit`. `mass`: per-type masses, ntypes + 1 entries.
+#[no_mangle]
+pub extern "C" fn dmp_compute_nasg_atom(
+    p: *mut DmpPair,
+    nlocal: c_int,
+    mask: *const c_int,
+    groupbit: c_int,
+    type_: *const c_int,
+    rho: *const f64,
+    esph: *const f64,
+    mass: *const f64,
+    ntypes: c_int,
+    out: *mut f64,
+    err: *mut DmpError,
+) -> bool {
+    guard(err, || {
+        let pair = pair_ref(p)?;
+        let n = nlocal.max(0) as usize;
+        let (rho, esph) = (slice(rho, n), slice(esph, n));
+        if n > 0 && (rho.is_empty() || esph.is_empty()) {
+            return Err(UserError("lammps-dmp: the atom style lacks the SPH per-atom arrays".into()));
+        }
+        let mass = slice(mass, ntypes.max(0) as usize + 1);
+        let out = slice_mut(out as *mut [f64; 2], n);
+        pair.nasg_atom_values(slice(mask, n), groupbit, slice(type_, n), rho, esph, mass, out)
+    })
+}
+
 // ---------------------------------------------------------------------------------------
 // bond_style kv
 
@@ -645,6 +676,157 @@ pub extern "C" fn dmp_bond_kv_single(
             *fforce = f;
         }
         Ok(())
+    })
+}
+
+// ---------------------------------------------------------------------------------------
+// pair_style sph/heatgasliquid
+
+/// A `pair_style sph/heatgasliquid` instance, owned by its C++ `Pair`.
+pub struct DmpHeatGasLiquid(HeatGasLiquid);
+
+fn heatgasliquid_ref<'a>(p: *mut DmpHeatGasLiquid) -> Result<&'a mut HeatGasLiquid, UserError> {
+    if p.is_null() {
+        return Err(UserError("lammps-dmp: pair style used before it was created".into()));
+    }
+    // SAFETY: p came from dmp_heatgasliquid_new and is owned by one C++ Pair.
+    Ok(unsafe { &mut (*p).0 })
+}
+
+#[no_mangle]
+pub extern "C" fn dmp_heatgasliquid_new() -> *mut DmpHeatGasLiquid {
+    Box::into_raw(Box::new(DmpHeatGasLiquid(HeatGasLiquid::new())))
+}
+
+#[no_mangle]
+pub extern "C" fn dmp_heatgasliquid_free(p: *mut DmpHeatGasLiquid) {
+    if !p.is_null() {
+        // SAFETY: p came from dmp_heatgasliquid_new and is freed once, by its owner.
+        drop(unsafe { Box::from_raw(p) });
+    }
+}
+
+/// `pair_style sph/heatgasliquid args...`; `ntypes` 0 when no simulation box exists yet.
+#[no_mangle]
+pub extern "C" fn dmp_heatgasliquid_settings(
+    p: *mut DmpHeatGasLiquid,
+    ntypes: c_int,
+    narg: c_int,
+    arg: *const *const c_char,
+    err: *mut DmpError,
+) -> bool {
+    guard(err, || heatgasliquid_ref(p)?.settings(&words(narg, arg)?, ntypes.max(0) as usize))
+}
+
+/// `pair_coeff I J h`; `setflag`: LAMMPS' (ntypes+1)² block, marked for the pairs this line sets.
+#[no_mangle]
+pub extern "C" fn dmp_heatgasliquid_coeff(
+    p: *mut DmpHeatGasLiquid,
+    ntypes: c_int,
+    narg: c_int,
+    arg: *const *const c_char,
+    setflag: *mut c_int,
+    err: *mut DmpError,
+) -> bool {
+    guard(err, || {
+        let n = ntypes.max(0) as usize;
+        let flags = slice_mut(setflag, (n + 1) * (n + 1));
+        heatgasliquid_ref(p)?.coeff(n, &words(narg, arg)?, flags)
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn dmp_heatgasliquid_init(p: *mut DmpHeatGasLiquid, err: *mut DmpError) -> bool {
+    guard(err, || heatgasliquid_ref(p)?.init())
+}
+
+#[no_mangle]
+pub extern "C" fn dmp_heatgasliquid_init_one(
+    p: *mut DmpHeatGasLiquid,
+    i: c_int,
+    j: c_int,
+    cut: *mut f64,
+    err: *mut DmpError,
+) -> bool {
+    guard(err, || {
+        let c = heatgasliquid_ref(p)?.init_one(i.max(0) as usize, j.max(0) as usize)?;
+        // SAFETY: cut points to one double of the caller's.
+        unsafe { *cut = c };
+        Ok(())
+    })
+}
+
+/// The smallest density of this rank's owned atoms of each type the style acts on, into
+/// `rho_min` (ntypes + 1 entries, +inf where there are none), for the caller's MPI_MIN.
+#[no_mangle]
+pub extern "C" fn dmp_heatgasliquid_rho_min(
+    p: *mut DmpHeatGasLiquid,
+    atoms: *const DmpAtoms,
+    rho_min: *mut f64,
+    err: *mut DmpError,
+) -> bool {
+    guard(err, || {
+        let hgl = heatgasliquid_ref(p)?;
+        // SAFETY: the shim passes a valid struct for the duration of the call.
+        let a = unsafe { &*atoms };
+        let out = slice_mut(rho_min, a.ntypes.max(0) as usize + 1);
+        hgl.local_rho_min(&particles(a), out);
+        Ok(())
+    })
+}
+
+/// The time-step check at setup: 1 and a message in `warning` when `dt` exceeds the
+/// explicit-diffusion estimate (from the global per-type `rho_min` and the per-type `mass`,
+/// ntypes + 1 entries each), 0 when it does not, -1 and `err` on failure.
+#[no_mangle]
+pub extern "C" fn dmp_heatgasliquid_dt_check(
+    p: *mut DmpHeatGasLiquid,
+    ntypes: c_int,
+    rho_min: *const f64,
+    mass: *const f64,
+    dt: f64,
+    warning: *mut DmpError,
+    err: *mut DmpError,
+) -> c_int {
+    let mut warned = false;
+    let ok = guard(err, || {
+        let hgl = heatgasliquid_ref(p)?;
+        let n1 = ntypes.max(0) as usize + 1;
+        if let Some(msg) = hgl.dt_warning(slice(rho_min, n1), slice(mass, n1), dt) {
+            write_error(warning, &msg);
+            warned = true;
+        }
+        Ok(())
+    });
+    if !ok {
+        -1
+    } else {
+        warned as c_int
+    }
+}
+
+/// One evaluation: adds the heat exchange to `desph`; `cutsq` the style's (ntypes+1)² squared
+/// cutoffs as LAMMPS set them, `dimension` 2 or 3, `newton` LAMMPS' newton_pair.
+#[no_mangle]
+pub extern "C" fn dmp_heatgasliquid_compute(
+    p: *mut DmpHeatGasLiquid,
+    atoms: *const DmpAtoms,
+    list: *const DmpNeighList,
+    cutsq: *const f64,
+    dimension: c_int,
+    newton: c_int,
+    err: *mut DmpError,
+) -> bool {
+    guard(err, || {
+        let hgl = heatgasliquid_ref(p)?;
+        // SAFETY: the shim passes valid structs for the duration of the call.
+        let (a, l) = unsafe { (&*atoms, &*list) };
+        let nall = a.nall.max(0) as usize;
+        let parts = particles(a);
+        let desph = slice_mut(a.desph, nall);
+        let n1 = a.ntypes.max(0) as usize + 1;
+        let cutsq = slice(cutsq, n1 * n1);
+        hgl.compute(&parts, desph, &raw_list(l, nall), cutsq, dimension == 3, newton != 0)
     })
 }
 

@@ -47,9 +47,10 @@ run ${nsteps}
 """
 STEPS = [0, 5, 10, 15, 20]
 PAIR_STYLES = ["sph/taitwater", "sph/taitwater/morris", "sph/idealgas", "sph/lj", "sph/rhosum",
-               "sph/heatconduction"]
+               "sph/heatconduction", "sph/nasgliquid"]
 FIX_STYLES = ["sph", "sph/stationary", "meso", "meso/stationary"]
-COMPUTE_STYLES = ["sph/rho/atom", "sph/e/atom", "sph/t/atom", "meso/rho/atom", "meso/e/atom", "meso/t/atom"]
+COMPUTE_STYLES = ["sph/rho/atom", "sph/e/atom", "sph/t/atom", "meso/rho/atom", "meso/e/atom", "meso/t/atom",
+                  "sph/nasg/atom"]
 LOAD = "plugin load %s\n" % PLUGIN
 # the upstream plugin command's runs must not inherit a preload of our library
 NO_PRELOAD = {"LD_PRELOAD": ""}

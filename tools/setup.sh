@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Install what lammps-dmp needs on Debian bookworm, if it is missing: LAMMPS and its -dev
-# package, Open MPI, python3-lammps. Rust crates are fetched by cargo itself.
+# package, Open MPI, python3-lammps, python3-matplotlib (for tests/plot_*.py and the plots of
+# examples/nasg_cavity). Rust crates are fetched by cargo itself.
 set -euo pipefail
 need=()
-for p in lammps liblammps-dev openmpi-bin libopenmpi-dev python3-lammps; do
+for p in lammps liblammps-dev openmpi-bin libopenmpi-dev python3-lammps python3-matplotlib; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
 done
 if [ ${#need[@]} -gt 0 ]; then

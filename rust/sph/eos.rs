@@ -1,7 +1,8 @@
 //! Equations of state of the SPH pair styles, as pure functions of one particle's state.
 //!
 //! `rho` is the particle's density, `esph` its internal energy (extensive), `mass` its
-//! mass and `cv` its heat capacity per unit mass, as stored by `atom_style sph`.
+//! mass and `cv` its heat capacity per unit mass, as stored by `atom_style sph`; `e` is the
+//! specific internal energy esph/mass.
 
 /// Tait's equation of state for a weakly compressible liquid: P = B[(ρ/ρ₀)⁷ − 1].
 /// Returns P/ρ², the quantity the momentum equation uses.
@@ -65,6 +66,47 @@ pub fn lennard_jones_lrc(h: f64) -> f64 {
     let ih3 = ih * ih * ih;
     -11.1701 * (ih3 * ih3 * ih3 - 1.5 * ih3)
 }
+
+/// Parameters of the Noble–Abel stiffened gas (NASG; O. Le Métayer and R. Saurel,
+/// Phys. Fluids 28, 046102, 2016), per unit mass: heat capacity ratio γ, stiffness P∞,
+/// covolume b, heat-bond energy q, the entropy constant q′, and the heat capacities C_v, C_p.
+/// (q′ and C_p enter only the entropy and Gibbs energy, which the SPH styles do not use.)
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NasgParams {
+    pub gamma: f64,
+    pub p_inf: f64,
+    pub b: f64,
+    pub q: f64,
+    pub q_prime: f64,
+    pub cv: f64,
+    pub cp: f64,
+}
+
+/// NASG pressure from density and specific internal energy e = E/m:
+/// P = (γ − 1)(e − q)/(v − b) − γ P∞ with v = 1/ρ, written as (γ − 1)(e − q) ρ/(1 − bρ) − γ P∞
+/// (exactly (γ − 1)(e − q) ρ − γ P∞ when b = 0). Singular at ρ = 1/b.
+#[inline(always)]
+pub fn nasg_pressure(rho: f64, e: f64, p: &NasgParams) -> f64 {
+    (p.gamma - 1.0) * (e - p.q) * rho / (1.0 - p.b * rho) - p.gamma * p.p_inf
+}
+
+/// NASG temperature (Albano et al. 2021, Eq. 8): T = (e − q)/C_v − (v − b) P∞/C_v, v = 1/ρ.
+/// T < 0 exactly where P < −P∞ (then c² < 0): every state with e < q is one of them.
+#[inline(always)]
+pub fn nasg_temperature(rho: f64, e: f64, p: &NasgParams) -> f64 {
+    let v_minus_b = (1.0 - p.b * rho) / rho;
+    ((e - p.q) - v_minus_b * p.p_inf) / p.cv
+}
+
+/// NASG sound speed, c² = γ (P + P∞)/(ρ (1 − bρ)); NaN where c² < 0 (T < 0).
+#[inline(always)]
+pub fn nasg_sound_speed(rho: f64, e: f64, p: &NasgParams) -> f64 {
+    let pr = nasg_pressure(rho, e, p);
+    (p.gamma * (pr + p.p_inf) / (rho * (1.0 - p.b * rho))).sqrt()
+}
+
+#[cfg(test)]
+mod nasg_tests;
 
 #[cfg(test)]
 mod tests {

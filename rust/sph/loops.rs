@@ -60,7 +60,7 @@ fn near<D: Dim>(tab: &PairTables, x: &[[f64; 3]], typ: &[i32], xi: [f64; 3], ity
 }
 
 /// Momentum, continuity and energy equations with Monaghan's artificial viscosity
-/// (Monaghan 1992) for `sph/taitwater`, `sph/idealgas` and `sph/lj`.
+/// (Monaghan 1992) for `sph/taitwater`, `sph/idealgas`, `sph/lj` and `sph/nasgliquid`.
 ///
 /// `state[k] = (P_k/ρ_k², c_k)` per atom from the style's equation of state.
 /// f_i += −m_i m_j (P_i/ρ_i² + P_j/ρ_j² + Π_ij) F_ij Δx,

@@ -1,8 +1,9 @@
 //! Smoothed particle hydrodynamics: kernels, equations of state, and the pair loops of the
 //! SPH pair styles (`sph/taitwater`, `sph/taitwater/morris`, `sph/idealgas`, `sph/lj`,
-//! `sph/rhosum`, `sph/heatconduction`), with their coefficients.
+//! `sph/rhosum`, `sph/heatconduction`, `sph/nasgliquid`), with their coefficients.
 
 pub mod eos;
+pub mod heatgasliquid;
 pub mod kernel;
 pub mod loops;
 pub mod pair;

@@ -1,7 +1,9 @@
 //! The SPH pair styles: their coefficients (`pair_style`/`pair_coeff` arguments, checked),
 //! and one `compute` that picks the monomorphized loop for the scene.
 
-use super::eos::{ideal_gas_state, lennard_jones_state, tait_b, tait_p_over_rho2};
+use super::eos::{
+    ideal_gas_state, lennard_jones_state, nasg_pressure, nasg_temperature, tait_b, tait_p_over_rho2, NasgParams,
+};
 use super::kernel::{D2, D3};
 use super::loops::{self, PairTables};
 use super::{NeighborList, Particles, Rates};
@@ -16,16 +18,18 @@ pub enum PairKind {
     Lj,
     RhoSum,
     HeatConduction,
+    NasgLiquid,
 }
 
 impl PairKind {
-    pub const ALL: [PairKind; 6] = [
+    pub const ALL: [PairKind; 7] = [
         PairKind::TaitWater,
         PairKind::TaitWaterMorris,
         PairKind::IdealGas,
         PairKind::Lj,
         PairKind::RhoSum,
         PairKind::HeatConduction,
+        PairKind::NasgLiquid,
     ];
 
     pub fn name(self) -> &'static str {
@@ -36,6 +40,7 @@ impl PairKind {
             PairKind::Lj => "sph/lj",
             PairKind::RhoSum => "sph/rhosum",
             PairKind::HeatConduction => "sph/heatconduction",
+            PairKind::NasgLiquid => "sph/nasgliquid",
         }
     }
 
@@ -50,13 +55,36 @@ impl PairKind {
             PairKind::IdealGas | PairKind::Lj => &["I", "J", "viscosity", "h"],
             PairKind::RhoSum => &["I", "J", "h"],
             PairKind::HeatConduction => &["I", "J", "D", "h"],
+            PairKind::NasgLiquid => &["I", "J", "c0", "alpha", "h", "Cp", "Cv", "gamma", "Pinf", "b", "q", "qprime"],
+        }
+    }
+
+    /// Position of h among the `pair_coeff` words (the last one, except in the paper's
+    /// `sph/nasgliquid` order).
+    fn h_index(self) -> usize {
+        match self {
+            PairKind::NasgLiquid => 4,
+            _ => self.coeff_names().len() - 1,
         }
     }
 
     fn has_per_type_eos(self) -> bool {
-        matches!(self, PairKind::TaitWater | PairKind::TaitWaterMorris)
+        matches!(self, PairKind::TaitWater | PairKind::TaitWaterMorris | PairKind::NasgLiquid)
+    }
+
+    /// The per-type coefficients, for messages about a type that lacks them.
+    fn per_type_coeffs(self) -> &'static str {
+        match self {
+            PairKind::NasgLiquid => "NASG coefficients c0 Cp Cv gamma Pinf b q qprime",
+            _ => "rho0 and c0",
+        }
     }
 }
+
+/// The NASG parameters of a type without `sph/nasgliquid` coefficients (never used: `init`
+/// rejects a type pair whose types lack them).
+const NASG_UNSET: NasgParams =
+    NasgParams { gamma: f64::NAN, p_inf: f64::NAN, b: f64::NAN, q: f64::NAN, q_prime: f64::NAN, cv: f64::NAN, cp: f64::NAN };
 
 /// What a compute is asked to tally besides forces.
 #[derive(Default)]
@@ -77,6 +105,8 @@ pub struct SphPair {
     rho0: Vec<f64>,
     c0: Vec<f64>,
     b: Vec<f64>,
+    /// per-type NASG parameters (`sph/nasgliquid`), set by the I range of `pair_coeff`
+    nasg: Vec<NasgParams>,
     per_type: Vec<bool>,
     /// types that appear in a set pair (after `init`)
     active: Vec<bool>,
@@ -97,6 +127,7 @@ impl SphPair {
             rho0: Vec::new(),
             c0: Vec::new(),
             b: Vec::new(),
+            nasg: Vec::new(),
             per_type: Vec::new(),
             active: Vec::new(),
             nstep: 0,
@@ -135,6 +166,7 @@ impl SphPair {
         self.rho0 = vec![0.0; ntypes + 1];
         self.c0 = vec![0.0; ntypes + 1];
         self.b = vec![0.0; ntypes + 1];
+        self.nasg = vec![NASG_UNSET; ntypes + 1];
         self.per_type = vec![false; ntypes + 1];
         self.active = vec![false; ntypes + 1];
     }
@@ -149,8 +181,8 @@ impl SphPair {
         }
         let (ilo, ihi) = a.type_range(0, "I", self.n)?;
         let (jlo, jhi) = a.type_range(1, "J", self.n)?;
-        let last = words.len() - 1;
-        let h = a.real(last, "h", Bound::Positive)?;
+        let h = a.real(self.kind.h_index(), "h", Bound::Positive)?;
+        let mut nasg = None;
         let (param, tait) = match self.kind {
             PairKind::TaitWater | PairKind::TaitWaterMorris => {
                 let rho0 = a.real(2, "rho0", Bound::Positive)?;
@@ -166,6 +198,27 @@ impl SphPair {
             PairKind::IdealGas | PairKind::Lj => (a.real(2, "viscosity", Bound::NonNegative)?, None),
             PairKind::HeatConduction => (a.real(2, "D", Bound::NonNegative)?, None),
             PairKind::RhoSum => (0.0, None),
+            PairKind::NasgLiquid => {
+                let c0 = a.real(2, "c0", Bound::NonNegative)?;
+                let alpha = a.real(3, "alpha", Bound::NonNegative)?;
+                let n = NasgParams {
+                    cp: a.real(5, "Cp", Bound::Positive)?,
+                    cv: a.real(6, "Cv", Bound::Positive)?,
+                    gamma: a.real(7, "gamma", Bound::Above(1.0))?,
+                    p_inf: a.real(8, "Pinf", Bound::NonNegative)?,
+                    b: a.real(9, "b", Bound::NonNegative)?,
+                    q: a.real(10, "q", Bound::Any)?,
+                    q_prime: a.real(11, "qprime", Bound::Any)?,
+                };
+                if !(n.gamma * n.p_inf).is_finite() {
+                    return Err(a.error(format!(
+                        "pair_coeff gamma = {:?} and Pinf = {:?} give gamma Pinf beyond double precision",
+                        n.gamma, n.p_inf
+                    )));
+                }
+                nasg = Some((c0, n));
+                (alpha, None)
+            }
         };
         // I ranges above J set nothing: say so before anything is changed
         if !(ilo..=ihi).any(|i| jlo.max(i) <= jhi) {
@@ -179,6 +232,11 @@ impl SphPair {
                 self.rho0[i] = rho0;
                 self.c0[i] = c0;
                 self.b[i] = tait_b(rho0, c0);
+                self.per_type[i] = true;
+            }
+            if let Some((c0, n)) = nasg {
+                self.c0[i] = c0;
+                self.nasg[i] = n;
                 self.per_type[i] = true;
             }
             for j in jlo.max(i)..=jhi {
@@ -217,8 +275,9 @@ impl SphPair {
                     for t in [i, j] {
                         if !self.per_type[t] {
                             return Err(UserError(format!(
-                                "{label}: types {i} and {j} interact, but type {t} has no rho0 and c0 \
-                                 (give a pair_coeff whose I range includes {t})"
+                                "{label}: types {i} and {j} interact, but type {t} has no {} \
+                                 (give a pair_coeff whose I range includes {t})",
+                                self.kind.per_type_coeffs()
                             )));
                         }
                     }
@@ -325,6 +384,14 @@ impl SphPair {
                     let (pr, c) = lennard_jones_state(p.rho[k], p.esph[k] / p.cv[k]);
                     [pr / (p.rho[k] * p.rho[k]), c]
                 }
+                PairKind::NasgLiquid => {
+                    let n = &self.nasg[t];
+                    let e = p.esph[k] / p.mass[t];
+                    if k < p.nlocal {
+                        self.check_nasg_state(p, k, e, n)?;
+                    }
+                    [nasg_pressure(p.rho[k], e, n) / (p.rho[k] * p.rho[k]), self.c0[t]]
+                }
                 PairKind::RhoSum | PairKind::HeatConduction => [0.0; 2],
             };
             if k < p.nlocal && !(s[0].is_finite() && s[1].is_finite()) {
@@ -341,6 +408,69 @@ impl SphPair {
                 )));
             }
             self.state[k] = s;
+        }
+        Ok(())
+    }
+
+    /// `sph/nasgliquid` holds for ρ < 1/b and T ≥ 0 (equivalently P ≥ −P∞, where c² ≥ 0; every
+    /// e < q is outside): name an owned atom beyond that, with the limit it crossed.
+    fn check_nasg_state(&self, p: &Particles, k: usize, e: f64, n: &NasgParams) -> Result<()> {
+        let rho = p.rho[k];
+        let why = if n.b * rho >= 1.0 {
+            format!("rho must stay below the covolume limit 1/b = {:?}", 1.0 / n.b)
+        } else {
+            let t = nasg_temperature(rho, e, n);
+            if t >= 0.0 {
+                return Ok(());
+            }
+            let e_min = n.q + (1.0 - n.b * rho) / rho * n.p_inf;
+            format!(
+                "its NASG temperature T = {t:?} is negative (e = esph/m = {e:?} must be at least q + (1/rho - b) Pinf = {e_min:?})"
+            )
+        };
+        Err(UserError(format!(
+            "{}: atom {} has a state its equation of state cannot represent (rho = {rho:?}, esph = {:?}): {why}",
+            self.kind.label(),
+            p.tag.get(k).copied().unwrap_or(-1),
+            p.esph[k],
+        )))
+    }
+
+    /// `compute sph/nasg/atom`: pressure and NASG temperature of each of the `mask.len()` atoms
+    /// that is in the group (`mask & groupbit`) and of a type with NASG coefficients, 0 for the
+    /// others; NaN for both where the EOS is undefined (ρ ≤ 0 or ρ ≥ 1/b).
+    #[allow(clippy::too_many_arguments)]
+    pub fn nasg_atom_values(
+        &self,
+        mask: &[i32],
+        groupbit: i32,
+        typ: &[i32],
+        rho: &[f64],
+        esph: &[f64],
+        mass: &[f64],
+        out: &mut [[f64; 2]],
+    ) -> Result<()> {
+        let n = mask.len();
+        if self.kind != PairKind::NasgLiquid {
+            return Err(UserError(format!("lammps-dmp internal error: {} has no NASG state", self.kind.label())));
+        }
+        if typ.len() < n || rho.len() < n || esph.len() < n || out.len() < n {
+            return Err(UserError("lammps-dmp internal error: per-atom arrays shorter than nlocal".into()));
+        }
+        for i in 0..n {
+            let t = typ[i] as usize;
+            let has = self.per_type.get(t).copied().unwrap_or(false) && t < mass.len();
+            out[i] = if mask[i] & groupbit == 0 || !has {
+                [0.0; 2]
+            } else {
+                let par = &self.nasg[t];
+                let (r, e) = (rho[i], esph[i] / mass[t]);
+                if r > 0.0 && par.b * r < 1.0 {
+                    [nasg_pressure(r, e, par), nasg_temperature(r, e, par)]
+                } else {
+                    [f64::NAN; 2]
+                }
+            };
         }
         Ok(())
     }
@@ -386,7 +516,7 @@ impl SphPair {
             };
         }
         match self.kind {
-            PairKind::TaitWater | PairKind::IdealGas => run!(monaghan, false),
+            PairKind::TaitWater | PairKind::IdealGas | PairKind::NasgLiquid => run!(monaghan, false),
             PairKind::Lj => run!(monaghan, true),
             PairKind::TaitWaterMorris => run!(morris,),
             PairKind::RhoSum | PairKind::HeatConduction => unreachable!(),

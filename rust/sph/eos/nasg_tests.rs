@@ -1,0 +1,167 @@
+//! Tests of the NASG equation of state against values computed independently: from the
+//! published liquid-water parameters (Le Métayer & Saurel 2016, physics.md) through the
+//! thermal form P(v, T) = (γ − 1) C_v T/(v − b) − P∞ and the caloric form
+//! e(v, T) = q + C_v T + (v − b) P∞ (the temperature formula solved for e), which share no
+//! code path with `nasg_pressure`; and pinned numbers computed with 40-digit decimal
+//! arithmetic outside this crate.
+
+use super::*;
+use approx::assert_relative_eq;
+
+/// Liquid water, ECOGEN's NASG set (physics.md).
+const WATER: NasgParams =
+    NasgParams { gamma: 1.19, p_inf: 7.028e8, b: 6.61e-4, q: -1_177_788.0, q_prime: 0.0, cv: 3610.0, cp: 4295.9 };
+/// The other water set of physics.md (ρ ≈ 997 kg/m³, c ≈ 1500 m/s at 300 K and 1 bar).
+const WATER_997: NasgParams = NasgParams { p_inf: 6.2178e8, b: 6.7212e-4, ..WATER };
+
+/// The rounding a pressure evaluated by the EOS (or by the reference forms) can carry at
+/// density ρ: a few ulps of the largest term, γP∞ (cancelled against the thermal term), or of
+/// P itself, amplified by 1/(1 − bρ) near the covolume, where v − b itself cancels.
+fn p_tol(p: f64, rho: f64, n: &NasgParams) -> f64 {
+    8.0 * f64::EPSILON * (n.gamma * n.p_inf + p.abs()) / (1.0 - n.b * rho)
+}
+
+/// e of the state (ρ, T), from T = (e − q)/C_v − (v − b) P∞/C_v.
+fn energy_of(rho: f64, t: f64, n: &NasgParams) -> f64 {
+    n.q + n.cv * t + (1.0 / rho - n.b) * n.p_inf
+}
+
+#[test]
+fn water_at_pinned_states() {
+    // (T, ρ, e, P, c), evaluated in 40-digit decimal arithmetic from the formulas of physics.md
+    let pinned = [
+        (300.0, 997.0, 145575.94423269809, -101149213.89042856, 1451.2150781847185),
+        (300.0, 1048.5, 110952.09175011922, 102165.39633773862, 1612.1628095407752),
+        (350.0, 1020.0, 310180.80784313725, 48830855.178341212, 1640.6407161615482),
+        (450.0, 900.0, 763050.08888888889, -17069316.218217724, 1496.0561570576607),
+        (300.0, 1400.0, -57338.8, 3158835388.7399464, 6633.2395577032152),
+    ];
+    for (t, rho, e, p, c) in pinned {
+        assert_relative_eq!(energy_of(rho, t, &WATER), e, max_relative = 1e-14);
+        let got = nasg_pressure(rho, e, &WATER);
+        assert!((got - p).abs() <= p_tol(p, rho, &WATER), "P({rho}, {e}) = {got}, expected {p}");
+        assert_relative_eq!(nasg_temperature(rho, e, &WATER), t, max_relative = 1e-13);
+        assert_relative_eq!(nasg_sound_speed(rho, e, &WATER), c, max_relative = 1e-12);
+    }
+}
+
+/// P, T and c over a grid of states against the thermal and caloric forms.
+#[test]
+fn water_grid_matches_thermal_and_caloric_forms() {
+    for n in [WATER, WATER_997] {
+        for t in [280.0, 300.0, 373.15, 450.0, 600.0] {
+            for rho in [700.0, 900.0, 997.0, 1050.0, 1300.0, 1450.0] {
+                let v = 1.0 / rho;
+                let e = energy_of(rho, t, &n);
+                let p_thermal = (n.gamma - 1.0) * n.cv * t / (v - n.b) - n.p_inf;
+                let c_thermal = v / (v - n.b) * (n.gamma * (n.gamma - 1.0) * n.cv * t).sqrt();
+                let p = nasg_pressure(rho, e, &n);
+                assert!((p - p_thermal).abs() <= p_tol(p_thermal, rho, &n), "T {t} rho {rho}: P {p} vs {p_thermal}");
+                assert_relative_eq!(nasg_temperature(rho, e, &n), t, max_relative = 1e-12);
+                assert_relative_eq!(nasg_sound_speed(rho, e, &n), c_thermal, max_relative = 1e-11);
+            }
+        }
+    }
+}
+
+/// physics.md: the second water set gives ρ ≈ 997 kg/m³ and c ≈ 1500 m/s at 300 K and 1 bar.
+#[test]
+fn second_water_set_is_water_at_ambient_conditions() {
+    let n = WATER_997;
+    // solve P(ρ, T = 300) = 1e5 for v: v − b = (γ − 1) C_v T/(P + P∞)
+    let v = n.b + (n.gamma - 1.0) * n.cv * 300.0 / (1e5 + n.p_inf);
+    let rho = 1.0 / v;
+    assert!((rho - 997.0).abs() < 1.0, "rho = {rho}");
+    let e = energy_of(rho, 300.0, &n);
+    assert!((nasg_pressure(rho, e, &n) - 1e5).abs() < 1e-3);
+    let c = nasg_sound_speed(rho, e, &n);
+    assert!((c - 1500.0).abs() < 5.0, "c = {c}");
+}
+
+/// c² is the isentropic derivative ∂P/∂ρ at constant s, along which de = (P/ρ²) dρ
+/// (central difference, so the curvature of the isentrope cancels to O(δ²)).
+#[test]
+fn sound_speed_is_the_isentropic_derivative() {
+    for (t, rho) in [(300.0, 997.0), (350.0, 1100.0), (500.0, 800.0)] {
+        let e = energy_of(rho, t, &WATER);
+        let p = nasg_pressure(rho, e, &WATER);
+        let d = 1e-3;
+        let de = p / (rho * rho) * d;
+        let dp = (nasg_pressure(rho + d, e + de, &WATER) - nasg_pressure(rho - d, e - de, &WATER)) / (2.0 * d);
+        let c = nasg_sound_speed(rho, e, &WATER);
+        assert_relative_eq!(c * c, dp, max_relative = 1e-6);
+    }
+}
+
+/// b = 0, P∞ = 0, q = 0, γ = 1.4: the ideal gas of `sph/idealgas`, P = 0.4 ρ e, T = e/C_v,
+/// and the adiabatic sound speed c² = γ P/ρ (upstream's style uses sqrt(0.4 e) instead).
+#[test]
+fn ideal_gas_limit() {
+    let n = NasgParams { gamma: 1.4, p_inf: 0.0, b: 0.0, q: 0.0, q_prime: 0.0, cv: 2.5, cp: 3.5 };
+    for (rho, esph, mass) in [(1.0, 2.5, 1.0), (0.37, 0.81, 0.125), (12.0, 3e3, 7.0)] {
+        let e = esph / mass;
+        let p = nasg_pressure(rho, e, &n);
+        assert_relative_eq!(p, 0.4 * rho * e, max_relative = 1e-15);
+        assert_relative_eq!(p / (rho * rho), ideal_gas_state(rho, esph, mass).0, max_relative = 1e-15);
+        assert_relative_eq!(nasg_temperature(rho, e, &n), e / 2.5, max_relative = 1e-15);
+        assert_relative_eq!(nasg_sound_speed(rho, e, &n), (1.4 * p / rho).sqrt(), max_relative = 1e-15);
+    }
+}
+
+/// Toward ρ = 1/b the pressure grows without bound, as (γ − 1)(e − q)/(v − b), and stays
+/// finite below it; at and beyond it the form has no physical meaning (the pair style stops).
+#[test]
+fn pressure_diverges_at_the_covolume() {
+    let n = WATER;
+    let e = energy_of(1000.0, 300.0, &n);
+    let limit = 1.0 / n.b;
+    let mut last = f64::NEG_INFINITY;
+    for k in 1..=12 {
+        let rho = limit * (1.0 - 10f64.powi(-k));
+        let p = nasg_pressure(rho, e, &n);
+        assert!(p.is_finite() && p > last, "rho {rho}: P {p} after {last}");
+        let v_minus_b = 1.0 / rho - n.b;
+        assert_relative_eq!(p + n.gamma * n.p_inf, (n.gamma - 1.0) * (e - n.q) / v_minus_b, max_relative = 1e-3);
+        last = p;
+    }
+    assert!(last > 1e18);
+}
+
+/// e below q: T < 0 and P < −γ P∞; more generally T < 0 exactly where P < −P∞ and c² < 0.
+#[test]
+fn energy_below_q_is_negative_temperature() {
+    let n = WATER;
+    for rho in [900.0, 1000.0, 1200.0] {
+        let e = n.q - 1.0;
+        assert!(nasg_temperature(rho, e, &n) < 0.0);
+        assert!(nasg_pressure(rho, e, &n) < -n.gamma * n.p_inf);
+        assert!(nasg_sound_speed(rho, e, &n).is_nan());
+        // the boundary T = 0 is P = −P∞, c = 0
+        let e0 = energy_of(rho, 0.0, &n);
+        assert!((nasg_pressure(rho, e0, &n) + n.p_inf).abs() <= p_tol(n.p_inf, rho, &n));
+        assert!(nasg_temperature(rho, e0, &n).abs() < 1e-9);
+    }
+}
+
+/// Large P∞ (1e9 Pa) and a small isentropic density perturbation: the change of pressure the
+/// EOS returns is c² Δρ to first order, with a rounding error of a few ulps of γP∞ (the
+/// cancellation the form itself has) and no more.
+#[test]
+fn large_p_inf_resolves_small_perturbations() {
+    let n = NasgParams { p_inf: 1e9, ..WATER };
+    let rho0 = 1000.0;
+    // P0 = 1 bar at this density
+    let e0 = n.q + (1e5 + n.gamma * n.p_inf) * (1.0 / rho0 - n.b) / (n.gamma - 1.0);
+    let p0 = nasg_pressure(rho0, e0, &n);
+    assert!((p0 - 1e5).abs() < p_tol(1e5, rho0, &n));
+    let c2 = n.gamma * (p0 + n.p_inf) / (rho0 * (1.0 - n.b * rho0));
+    for eps in [1e-4, 1e-6, 1e-8] {
+        let drho = rho0 * eps;
+        let de = p0 / (rho0 * rho0) * drho;
+        let dp = nasg_pressure(rho0 + drho, e0 + de, &n) - p0;
+        let lin = c2 * drho;
+        // second-order terms are O(ε) of the first-order one; rounding: ~2 p_tol
+        let tol = 3.0 * eps * lin.abs() + 2.0 * p_tol(p0, rho0, &n);
+        assert!((dp - lin).abs() <= tol, "eps {eps}: dP {dp} vs c^2 drho {lin} (tolerance {tol})");
+    }
+}

@@ -1,0 +1,716 @@
+//! `pair_style sph/heatgasliquid`: heat exchange between an SPH liquid and an ideal gas
+//! (Albano et al., ChemEngineering 2021, 5, 30, Section 5).
+//!
+//! Each particle's temperature follows the law of its phase (E = esph, the particle's internal
+//! energy): liquid T = T_l0 + (E − E_l0)/C_p,l with C_p,l the heat capacity of a particle
+//! (Eq. 10), ideal gas T = M (γ − 1)(E/m)/R (Eq. 11). Neighbours exchange
+//!
+//!   dE_i/dt = Σ_j (m_i m_j/(ρ_i ρ_j)) K_ij (T_i − T_j) F_ij,   dE_j/dt gets the opposite,
+//!
+//! (Cleary & Monaghan 1999) with F_ij the Lucy kernel's (1/r) dW/dr and K_ij = κ_i + κ_j (the
+//! paper) or 4κ_iκ_j/(κ_i + κ_j) (harmonic, for interfaces between unlike conductivities).
+//! The style changes only desph; the sum of E is conserved to round-off.
+
+use super::kernel::{Dim, D2, D3};
+use super::{NeighborList, Particles, NEIGHMASK};
+use crate::args::{parse_type_range, Args, Bound, Result, UserError};
+
+/// How the style names itself in error messages.
+pub const STYLE: &str = "pair_style sph/heatgasliquid";
+
+const SYNTAX: &str =
+    "liquid Ltypes kappa_l T_l0 E_l0 Cp_l gas Gtypes kappa_g [gamma g] [molar_mass M] [R R] [mean arithmetic|harmonic]";
+
+/// The paper's ideal gas: γ = 1.4, water's molar mass 18 kg/kmol, R = 8314.33 J/(kmol K).
+pub const DEFAULT_GAMMA: f64 = 1.4;
+pub const DEFAULT_MOLAR_MASS: f64 = 18.0;
+pub const DEFAULT_GAS_CONSTANT: f64 = 8314.33;
+
+/// The coefficient of the explicit-diffusion time-step estimate dt ≲ 0.1 ρ c h²/κ.
+pub const DT_ESTIMATE_FACTOR: f64 = 0.1;
+
+// ---------------------------------------------------------------------------------------
+// the physics of one particle and one pair
+
+/// Liquid temperature, the paper's Eq. 10: T = T_l0 + (E − E_l0)/C_p,l, E and C_p,l per particle.
+#[inline(always)]
+pub fn liquid_temperature(e: f64, t0: f64, e0: f64, cp: f64) -> f64 {
+    t0 + (e - e0) / cp
+}
+
+/// Ideal-gas temperature, the paper's Eq. 11: T = M (γ − 1)(E/m)/R.
+#[inline(always)]
+pub fn gas_temperature(e: f64, mass: f64, molar_mass: f64, gamma: f64, gas_constant: f64) -> f64 {
+    molar_mass * (gamma - 1.0) * (e / mass) / gas_constant
+}
+
+/// The pair conductance K_ij from the two particles' conductivities (chosen once per compute).
+pub trait Mean {
+    fn conductance(ki: f64, kj: f64) -> f64;
+}
+
+/// K_ij = κ_i + κ_j (the paper's choice).
+pub struct Arithmetic;
+/// K_ij = 4 κ_i κ_j/(κ_i + κ_j) (Cleary & Monaghan 1999): the series conductance of the two
+/// halves of the pair, equal to the arithmetic form for κ_i = κ_j.
+pub struct Harmonic;
+
+impl Mean for Arithmetic {
+    #[inline(always)]
+    fn conductance(ki: f64, kj: f64) -> f64 {
+        ki + kj
+    }
+}
+
+impl Mean for Harmonic {
+    #[inline(always)]
+    fn conductance(ki: f64, kj: f64) -> f64 {
+        // κ_i κ_j first, so that K_ij and K_ji are the same double
+        4.0 * (ki * kj) / (ki + kj)
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeanKind {
+    Arithmetic,
+    Harmonic,
+}
+
+impl MeanKind {
+    pub fn conductance(self, ki: f64, kj: f64) -> f64 {
+        match self {
+            MeanKind::Arithmetic => Arithmetic::conductance(ki, kj),
+            MeanKind::Harmonic => Harmonic::conductance(ki, kj),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    Liquid,
+    Gas,
+}
+
+impl Phase {
+    fn name(self) -> &'static str {
+        match self {
+            Phase::Liquid => "liquid",
+            Phase::Gas => "gas",
+        }
+    }
+}
+
+/// The liquid: conductivity κ_l and the temperature law of Eq. 10.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Liquid {
+    pub kappa: f64,
+    pub t0: f64,
+    pub e0: f64,
+    /// heat capacity of one particle (energy/temperature)
+    pub cp: f64,
+}
+
+/// The ideal gas: conductivity κ_g and the temperature law of Eq. 11.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gas {
+    pub kappa: f64,
+    pub gamma: f64,
+    pub molar_mass: f64,
+    pub gas_constant: f64,
+}
+
+impl Gas {
+    /// dE/dT per unit mass at fixed volume, R/(M (γ − 1)): the c of the gas's diffusivity.
+    pub fn specific_heat(&self) -> f64 {
+        self.gas_constant / (self.molar_mass * (self.gamma - 1.0))
+    }
+}
+
+/// Everything `pair_style` sets.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    pub liquid: Liquid,
+    pub gas: Gas,
+    pub mean: MeanKind,
+    /// the type ranges as written (resolved once the number of atom types is known)
+    pub ltypes: String,
+    pub gtypes: String,
+}
+
+/// Type-pair tables ((ntypes+1)², row-major, mirrored) and per-type conductivities.
+#[derive(Clone, Copy)]
+pub struct Tables<'a> {
+    pub n1: usize,
+    pub cut: &'a [f64],
+    pub cutsq: &'a [f64],
+    pub kappa: &'a [f64],
+}
+
+/// The exchange over a half neighbour list: `temp` holds every local and ghost atom's
+/// temperature, or the temperature less a common offset (only differences enter); the j atom
+/// gets the opposite increment when it is owned or newton is on.
+pub fn exchange<D: Dim, M: Mean, L: NeighborList>(
+    tab: Tables,
+    p: &Particles,
+    temp: &[f64],
+    desph: &mut [f64],
+    list: &L,
+    newton: bool,
+) {
+    let nlocal = p.nlocal;
+    for ii in 0..list.len() {
+        let i = list.atom(ii);
+        let xi = p.x[i];
+        let itype = p.typ[i] as usize;
+        let imass = p.mass[itype];
+        let (rho_i, t_i, kappa_i) = (p.rho[i], temp[i], tab.kappa[itype]);
+        for &jraw in list.neighbors(i) {
+            let j = (jraw & NEIGHMASK) as usize;
+            let xj = p.x[j];
+            let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+            let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+            let jtype = p.typ[j] as usize;
+            let k = itype * tab.n1 + jtype;
+            if rsq >= tab.cutsq[k] {
+                continue;
+            }
+            let h = tab.cut[k];
+            let ih = 1.0 / h;
+            let wfd = D::lucy_fd(h, rsq.sqrt(), ih, ih * ih);
+            let kij = M::conductance(kappa_i, tab.kappa[jtype]);
+            let de = (imass * p.mass[jtype]) / (rho_i * p.rho[j]) * kij * (t_i - temp[j]) * wfd;
+            desph[i] += de;
+            if newton || j < nlocal {
+                desph[j] -= de;
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// the style: arguments, checks, and one compute
+
+/// The time-step estimate of [`HeatGasLiquid::dt_estimate`] and the pair side that sets it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DtEstimate {
+    pub dt: f64,
+    /// the particle type whose heat capacity limits it, and its neighbour's type
+    pub itype: usize,
+    pub jtype: usize,
+    pub rho: f64,
+    pub c: f64,
+    pub h: f64,
+    /// K_ij/2, the conductivity the pair acts with (κ for a pair of one phase)
+    pub kappa: f64,
+}
+
+pub struct HeatGasLiquid {
+    settings: Option<Settings>,
+    /// number of atom types; 0 until known (the first `pair_coeff`, or `pair_style` after the box)
+    n: usize,
+    /// per type, resolved from the type ranges
+    phase: Vec<Option<Phase>>,
+    kappa: Vec<f64>,
+    set: Vec<bool>,
+    cut: Vec<f64>,
+    /// types that appear in a set pair (after `init`)
+    active: Vec<bool>,
+    /// per-atom temperatures less T_l0, refilled every compute: only differences enter the
+    /// exchange, and so two liquid particles' differ by (E_i − E_j)/C_p,l as exactly as their
+    /// energies do, whatever T_l0 is (T_l0 = 293 K and 1 mK between neighbours would otherwise
+    /// lose five digits)
+    temp: Vec<f64>,
+}
+
+impl Default for HeatGasLiquid {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+fn must_be_word(a: &Args, k: usize, word: &str) -> Result<()> {
+    let w = a.words.get(k).copied().unwrap_or("");
+    if w == word {
+        Ok(())
+    } else {
+        Err(a.error(format!("{} argument {} must be the keyword '{word}', got '{w}'", a.command, k + 1)))
+    }
+}
+
+impl HeatGasLiquid {
+    pub fn new() -> Self {
+        HeatGasLiquid {
+            settings: None,
+            n: 0,
+            phase: Vec::new(),
+            kappa: Vec::new(),
+            set: Vec::new(),
+            cut: Vec::new(),
+            active: Vec::new(),
+            temp: Vec::new(),
+        }
+    }
+
+    fn idx(&self, i: usize, j: usize) -> usize {
+        i * (self.n + 1) + j
+    }
+
+    /// `pair_style sph/heatgasliquid args...`; `ntypes` is 0 when no box exists yet (the type
+    /// ranges are then checked against the number of types at the first `pair_coeff`).
+    pub fn settings(&mut self, words: &[&str], ntypes: usize) -> Result<()> {
+        let n = if self.n > 0 { self.n } else { ntypes };
+        let s = parse_settings(words, n)?;
+        if n > 0 {
+            let (phase, kappa) = resolve_phases(&s, n)?;
+            self.phase = phase;
+            self.kappa = kappa;
+        } else {
+            self.phase.clear();
+            self.kappa.clear();
+        }
+        self.settings = Some(s);
+        Ok(())
+    }
+
+    fn allocate(&mut self, ntypes: usize) -> Result<()> {
+        let s = self
+            .settings
+            .as_ref()
+            .ok_or_else(|| UserError(format!("{STYLE}: lammps-dmp internal error: pair_coeff before pair_style")))?;
+        let (phase, kappa) = resolve_phases(s, ntypes)?;
+        let n2 = (ntypes + 1) * (ntypes + 1);
+        self.n = ntypes;
+        self.phase = phase;
+        self.kappa = kappa;
+        self.set = vec![false; n2];
+        self.cut = vec![0.0; n2];
+        self.active = vec![false; ntypes + 1];
+        Ok(())
+    }
+
+    fn neither_phase(&self, t: usize, what: &str) -> UserError {
+        let s = self.settings.as_ref();
+        UserError(format!(
+            "{STYLE}: {what} type {t}, which is in neither phase (liquid types {}, gas types {}); \
+             every type the style acts on must be liquid or gas",
+            s.map_or("?", |s| s.ltypes.as_str()),
+            s.map_or("?", |s| s.gtypes.as_str())
+        ))
+    }
+
+    /// `pair_coeff I J h`; marks the pairs it sets in `setflag` ((ntypes+1)², row-major).
+    pub fn coeff(&mut self, ntypes: usize, words: &[&str], setflag: &mut [i32]) -> Result<()> {
+        let a = Args::new(STYLE, "pair_coeff", words);
+        a.expect_count(&["I", "J", "h"])?;
+        if self.n == 0 {
+            self.allocate(ntypes)?;
+        }
+        let (ilo, ihi) = a.type_range(0, "I", self.n)?;
+        let (jlo, jhi) = a.type_range(1, "J", self.n)?;
+        let h = a.real(2, "h", Bound::Positive)?;
+        if !(ilo..=ihi).any(|i| jlo.max(i) <= jhi) {
+            return Err(a.error(format!(
+                "pair_coeff {} {} sets no type pair (I must not exceed J)",
+                words[0], words[1]
+            )));
+        }
+        // every type of a pair this line sets must have a phase: say so before anything is changed
+        for i in ilo..=ihi {
+            for j in jlo.max(i)..=jhi {
+                for t in [i, j] {
+                    if self.phase[t].is_none() {
+                        return Err(self.neither_phase(t, &format!("pair_coeff {} {} includes", words[0], words[1])));
+                    }
+                }
+            }
+        }
+        for i in ilo..=ihi {
+            for j in jlo.max(i)..=jhi {
+                let k = self.idx(i, j);
+                self.cut[k] = h;
+                self.set[k] = true;
+                if let Some(s) = setflag.get_mut(k) {
+                    *s = 1;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks once all coefficients are in (from `init_style`): mirrors the cutoffs, finds the
+    /// types this style acts on, and checks that each has a phase (`pair_style` may have been
+    /// given again since the `pair_coeff`).
+    pub fn init(&mut self) -> Result<()> {
+        if self.n == 0 {
+            return Err(UserError(format!("{STYLE}: no pair_coeff given")));
+        }
+        self.active.iter_mut().for_each(|a| *a = false);
+        for i in 1..=self.n {
+            for j in i..=self.n {
+                let k = self.idx(i, j);
+                if !self.set[k] {
+                    continue;
+                }
+                for t in [i, j] {
+                    if self.phase[t].is_none() {
+                        return Err(self.neither_phase(t, &format!("types {i} and {j} interact, but")));
+                    }
+                }
+                self.active[i] = true;
+                self.active[j] = true;
+                let m = self.idx(j, i);
+                self.cut[m] = self.cut[k];
+            }
+        }
+        Ok(())
+    }
+
+    /// The cutoff of a type pair, for LAMMPS' `init_one`.
+    pub fn init_one(&self, i: usize, j: usize) -> Result<f64> {
+        let (a, b) = if i <= j { (i, j) } else { (j, i) };
+        if self.n == 0 || b > self.n || !self.set[self.idx(a, b)] {
+            return Err(UserError(format!("{STYLE}: pair coefficients for types {a} {b} are not set")));
+        }
+        Ok(self.cut[self.idx(a, b)])
+    }
+
+    /// cut² of every set pair, 0 for the others (what `Pair::init()` gives a non-hybrid style).
+    pub fn cutsq_of_set_pairs(&self) -> Vec<f64> {
+        let n1 = self.n + 1;
+        let mut c = vec![0.0; n1 * n1];
+        for i in 1..n1 {
+            for j in 1..n1 {
+                let k = if i <= j { self.idx(i, j) } else { self.idx(j, i) };
+                if self.set[k] {
+                    c[i * n1 + j] = self.cut[k] * self.cut[k];
+                }
+            }
+        }
+        c
+    }
+
+    fn settings_or_err(&self) -> Result<&Settings> {
+        self.settings
+            .as_ref()
+            .ok_or_else(|| UserError(format!("{STYLE}: lammps-dmp internal error: used before pair_style")))
+    }
+
+    /// dE/dT per unit mass of a particle of type `t` (mass `m`): C_p,l/m or R/(M(γ − 1)).
+    fn specific_heat(&self, s: &Settings, t: usize, m: f64) -> Option<f64> {
+        match self.phase.get(t).copied().flatten()? {
+            Phase::Liquid => Some(s.liquid.cp / m),
+            Phase::Gas => Some(s.gas.specific_heat()),
+        }
+    }
+
+    /// The smallest density of the owned atoms of each active type (`out` has ntypes + 1
+    /// entries; +∞ where this rank has none), for the time-step estimate.
+    pub fn local_rho_min(&self, p: &Particles, out: &mut [f64]) {
+        out.iter_mut().for_each(|v| *v = f64::INFINITY);
+        for k in 0..p.nlocal.min(p.rho.len()) {
+            let t = p.typ[k] as usize;
+            if self.active.get(t).copied().unwrap_or(false) && t < out.len() {
+                out[t] = out[t].min(p.rho[k]);
+            }
+        }
+    }
+
+    /// The explicit-diffusion time-step estimate dt ≲ 0.1 ρ c h²/κ, taken over every
+    /// interacting type pair and both of its sides with the conductivity the pair acts with,
+    /// K_ij/2 (κ within a phase; between phases it depends on the mean: the arithmetic one lets
+    /// the better conductor drive the poorer one's particles). `rho_min`: per type, the smallest
+    /// density (+∞ for a type without atoms). None when no pair has atoms on both sides.
+    pub fn dt_estimate(&self, rho_min: &[f64], mass: &[f64]) -> Option<DtEstimate> {
+        let s = self.settings.as_ref()?;
+        let mut best: Option<DtEstimate> = None;
+        for i in 1..=self.n {
+            for j in i..=self.n {
+                if !self.set[self.idx(i, j)] {
+                    continue;
+                }
+                let h = self.cut[self.idx(i, j)];
+                let k_half = 0.5 * s.mean.conductance(self.kappa[i], self.kappa[j]);
+                for (a, b) in [(i, j), (j, i)] {
+                    let (Some(&rho), Some(&m)) = (rho_min.get(a), mass.get(a)) else { continue };
+                    if !(rho.is_finite() && rho_min.get(b).is_some_and(|r| r.is_finite())) {
+                        continue;
+                    }
+                    let Some(c) = self.specific_heat(s, a, m) else { continue };
+                    let dt = DT_ESTIMATE_FACTOR * rho * c * h * h / k_half;
+                    let better = match best {
+                        Some(e) => dt < e.dt,
+                        None => true,
+                    };
+                    if better {
+                        best = Some(DtEstimate { dt, itype: a, jtype: b, rho, c, h, kappa: k_half });
+                    }
+                }
+            }
+        }
+        best
+    }
+
+    /// The warning to print at setup when `dt` exceeds [`Self::dt_estimate`].
+    pub fn dt_warning(&self, rho_min: &[f64], mass: &[f64], dt: f64) -> Option<String> {
+        let e = self.dt_estimate(rho_min, mass)?;
+        if dt <= e.dt {
+            return None;
+        }
+        let s = self.settings.as_ref()?;
+        let phase = |t: usize| self.phase[t].map_or("?", |p| p.name());
+        let side = if e.itype == e.jtype || self.phase[e.itype] == self.phase[e.jtype] {
+            format!("type {} ({})", e.itype, phase(e.itype))
+        } else {
+            format!(
+                "type {} ({}) next to type {} ({}), K_ij/2 with mean {}",
+                e.itype,
+                phase(e.itype),
+                e.jtype,
+                phase(e.jtype),
+                if s.mean == MeanKind::Arithmetic { "arithmetic" } else { "harmonic" }
+            )
+        };
+        Some(format!(
+            "{STYLE}: timestep {dt} exceeds the explicit heat-conduction estimate \
+             dt < 0.1 rho c h^2/kappa = {} for {side} (rho = {}, c = {}, h = {}, kappa = {}); \
+             the exchange becomes unstable near it",
+            g6(e.dt),
+            g6(e.rho),
+            g6(e.c),
+            g6(e.h),
+            g6(e.kappa)
+        ))
+    }
+
+    /// Fill the per-atom temperatures of local and ghost atoms of the active types, rejecting
+    /// an owned atom whose density or temperature the exchange cannot work with.
+    fn fill_temperatures(&mut self, p: &Particles) -> Result<()> {
+        let (liquid, gas) = {
+            let s = self.settings_or_err()?;
+            (s.liquid, s.gas)
+        };
+        let nall = p.x.len();
+        if p.esph.len() < nall || p.rho.len() < nall {
+            return Err(UserError(format!("{STYLE}: lammps-dmp internal error: no rho or esph")));
+        }
+        self.temp.resize(nall, 0.0);
+        for k in 0..nall {
+            let t = p.typ[k] as usize;
+            let phase = match (self.active.get(t), self.phase.get(t)) {
+                (Some(&true), Some(&Some(ph))) => ph,
+                _ => {
+                    self.temp[k] = f64::NAN;
+                    continue;
+                }
+            };
+            let e = p.esph[k];
+            let (temp, above_t0) = match phase {
+                Phase::Liquid => (liquid_temperature(e, liquid.t0, liquid.e0, liquid.cp), (e - liquid.e0) / liquid.cp),
+                Phase::Gas => {
+                    let t_g = gas_temperature(e, p.mass[t], gas.molar_mass, gas.gamma, gas.gas_constant);
+                    (t_g, t_g - liquid.t0)
+                }
+            };
+            if k < p.nlocal {
+                let tag = p.tag.get(k).copied().unwrap_or(-1);
+                let rho = p.rho[k];
+                if !(rho > 0.0 && rho.is_finite()) {
+                    return Err(UserError(format!(
+                        "{STYLE}: atom {tag} has density rho = {rho:?}; SPH needs a finite rho > 0"
+                    )));
+                }
+                if !(temp.is_finite() && temp >= 0.0) {
+                    return Err(UserError(format!(
+                        "{STYLE}: atom {tag} ({}, type {t}) has temperature T = {temp:?} (esph = {e:?}); \
+                         the temperature must be finite and >= 0",
+                        phase.name()
+                    )));
+                }
+            }
+            self.temp[k] = above_t0;
+        }
+        Ok(())
+    }
+
+    /// One evaluation: adds the exchange to `desph` (local + ghost atoms). `cutsq`: the squared
+    /// cutoffs LAMMPS set ((ntypes+1)²; 0 for pairs a `hybrid` style does not map here).
+    pub fn compute<L: NeighborList>(
+        &mut self,
+        p: &Particles,
+        desph: &mut [f64],
+        list: &L,
+        cutsq: &[f64],
+        three_d: bool,
+        newton: bool,
+    ) -> Result<()> {
+        let n1 = self.n + 1;
+        if self.n == 0 || cutsq.len() != n1 * n1 || self.kappa.len() != n1 {
+            return Err(UserError(format!(
+                "{STYLE}: lammps-dmp internal error: {} squared cutoffs for {} types",
+                cutsq.len(),
+                self.n
+            )));
+        }
+        if desph.len() < p.x.len() {
+            return Err(UserError(format!("{STYLE}: lammps-dmp internal error: no desph")));
+        }
+        let mean = self.settings_or_err()?.mean;
+        self.fill_temperatures(p)?;
+        let tab = Tables { n1, cut: &self.cut, cutsq, kappa: &self.kappa };
+        let temp = &self.temp[..];
+        match (three_d, mean) {
+            (false, MeanKind::Arithmetic) => exchange::<D2, Arithmetic, L>(tab, p, temp, desph, list, newton),
+            (false, MeanKind::Harmonic) => exchange::<D2, Harmonic, L>(tab, p, temp, desph, list, newton),
+            (true, MeanKind::Arithmetic) => exchange::<D3, Arithmetic, L>(tab, p, temp, desph, list, newton),
+            (true, MeanKind::Harmonic) => exchange::<D3, Harmonic, L>(tab, p, temp, desph, list, newton),
+        }
+        Ok(())
+    }
+}
+
+/// A number with 6 significant digits, as C's `%.6g` prints it.
+pub fn g6(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let exp = v.abs().log10().floor() as i32;
+    let trim = |s: String| -> String {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    };
+    if (-5..6).contains(&exp) {
+        trim(format!("{:.*}", (5 - exp).max(0) as usize, v))
+    } else {
+        let s = format!("{v:.5e}");
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        format!("{}e{}", trim(m.to_string()), e)
+    }
+}
+
+/// Parse the `pair_style` arguments; with `ntypes` 0 (no box yet) the type ranges are only
+/// checked for their form.
+pub fn parse_settings(words: &[&str], ntypes: usize) -> Result<Settings> {
+    let a = Args::new(STYLE, "pair_style", words);
+    if words.len() < 9 {
+        return Err(a.error(format!("pair_style expects at least 9 arguments ({SYNTAX}), got {}", words.len())));
+    }
+    must_be_word(&a, 0, "liquid")?;
+    let ltypes = range_form(&a, 1, "Ltypes", ntypes)?;
+    let liquid = Liquid {
+        kappa: a.real(2, "kappa_l", Bound::Positive)?,
+        t0: a.real(3, "T_l0", Bound::Any)?,
+        e0: a.real(4, "E_l0", Bound::Any)?,
+        cp: a.real(5, "Cp_l", Bound::Positive)?,
+    };
+    must_be_word(&a, 6, "gas")?;
+    let gtypes = range_form(&a, 7, "Gtypes", ntypes)?;
+    let mut gas = Gas {
+        kappa: a.real(8, "kappa_g", Bound::Positive)?,
+        gamma: DEFAULT_GAMMA,
+        molar_mass: DEFAULT_MOLAR_MASS,
+        gas_constant: DEFAULT_GAS_CONSTANT,
+    };
+    let mut mean = MeanKind::Arithmetic;
+    let mut k = 9;
+    while k < words.len() {
+        let key = words[k];
+        if k + 1 >= words.len() {
+            return Err(a.error(format!("pair_style keyword '{key}' (argument {}) needs a value", k + 1)));
+        }
+        match key {
+            "gamma" => {
+                let g = a.real(k + 1, "gamma", Bound::Any)?;
+                if g <= 1.0 {
+                    return Err(a.error(format!(
+                        "pair_style argument {} (gamma) must be a number > 1, got '{}'",
+                        k + 2,
+                        words[k + 1]
+                    )));
+                }
+                gas.gamma = g;
+            }
+            "molar_mass" => gas.molar_mass = a.real(k + 1, "molar_mass", Bound::Positive)?,
+            "R" => gas.gas_constant = a.real(k + 1, "R", Bound::Positive)?,
+            "mean" => {
+                mean = match words[k + 1] {
+                    "arithmetic" => MeanKind::Arithmetic,
+                    "harmonic" => MeanKind::Harmonic,
+                    w => {
+                        return Err(a.error(format!(
+                            "pair_style argument {} (mean) must be arithmetic or harmonic, got '{w}'",
+                            k + 2
+                        )))
+                    }
+                }
+            }
+            _ => {
+                return Err(a.error(format!(
+                    "pair_style argument {} must be a keyword (gamma, molar_mass, R or mean), got '{key}'",
+                    k + 1
+                )))
+            }
+        }
+        k += 2;
+    }
+    if !gas.specific_heat().is_finite() {
+        return Err(a.error(format!(
+            "R = {:?}, molar_mass = {:?} and gamma = {:?} give a gas heat capacity R/(M (gamma - 1)) beyond double precision",
+            gas.gas_constant, gas.molar_mass, gas.gamma
+        )));
+    }
+    Ok(Settings { liquid, gas, mean, ltypes, gtypes })
+}
+
+/// A type range's form (`2`, `*`, `2*`, `*3`, `1*3`), before the number of types is known.
+fn range_form(a: &Args, k: usize, name: &str, ntypes: usize) -> Result<String> {
+    let w = a.words[k];
+    if ntypes > 0 && parse_type_range(w, ntypes).is_none() {
+        return Err(range_error(w, k + 1, name, ntypes));
+    }
+    if parse_type_range(w, usize::MAX).is_none() {
+        return Err(a.error(format!(
+            "{} argument {} ({name}) must be an atom type or type range, got '{w}'",
+            a.command,
+            k + 1
+        )));
+    }
+    Ok(w.to_string())
+}
+
+/// The phase and conductivity of every type 1..=ntypes (index 0 unused).
+fn resolve_phases(s: &Settings, ntypes: usize) -> Result<(Vec<Option<Phase>>, Vec<f64>)> {
+    let words = [s.ltypes.as_str(), s.gtypes.as_str()];
+    let a = Args::new(STYLE, "pair_style", &words);
+    // positions in the pair_style line, for the messages
+    let (llo, lhi) = a.type_range(0, "Ltypes", ntypes).map_err(|_| range_error(&s.ltypes, 2, "Ltypes", ntypes))?;
+    let (glo, ghi) = a.type_range(1, "Gtypes", ntypes).map_err(|_| range_error(&s.gtypes, 8, "Gtypes", ntypes))?;
+    let mut phase = vec![None; ntypes + 1];
+    let mut kappa = vec![0.0; ntypes + 1];
+    for t in llo..=lhi {
+        phase[t] = Some(Phase::Liquid);
+        kappa[t] = s.liquid.kappa;
+    }
+    for t in glo..=ghi {
+        if phase[t].is_some() {
+            return Err(UserError(format!(
+                "{STYLE}: type {t} is in both phases (liquid types {}, gas types {})",
+                s.ltypes, s.gtypes
+            )));
+        }
+        phase[t] = Some(Phase::Gas);
+        kappa[t] = s.gas.kappa;
+    }
+    Ok((phase, kappa))
+}
+
+fn range_error(w: &str, position: usize, name: &str, ntypes: usize) -> UserError {
+    UserError(format!(
+        "{STYLE}: pair_style argument {position} ({name}) must be an atom type or type range within 1-{ntypes}, got '{w}'"
+    ))
+}
+
+#[cfg(test)]
+mod tests;

@@ -12,7 +12,8 @@
 //! The style changes only desph; the sum of E is conserved to round-off.
 
 use super::kernel::{Dim, D2, D3};
-use super::{NeighborList, Particles, NEIGHMASK};
+use super::loops::{near, Near, PairTables};
+use super::{NeighborList, Particles};
 use crate::args::{parse_type_range, Args, Bound, Result, UserError};
 
 /// How the style names itself in error messages.
@@ -137,12 +138,10 @@ pub struct Settings {
     pub gtypes: String,
 }
 
-/// Type-pair tables ((ntypes+1)², row-major, mirrored) and per-type conductivities.
+/// Type-pair cutoffs (as the SPH loops use them) and per-type conductivities.
 #[derive(Clone, Copy)]
 pub struct Tables<'a> {
-    pub n1: usize,
-    pub cut: &'a [f64],
-    pub cutsq: &'a [f64],
+    pub pairs: PairTables<'a>,
     pub kappa: &'a [f64],
 }
 
@@ -165,18 +164,9 @@ pub fn exchange<D: Dim, M: Mean, L: NeighborList>(
         let imass = p.mass[itype];
         let (rho_i, t_i, kappa_i) = (p.rho[i], temp[i], tab.kappa[itype]);
         for &jraw in list.neighbors(i) {
-            let j = (jraw & NEIGHMASK) as usize;
-            let xj = p.x[j];
-            let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-            let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
-            let jtype = p.typ[j] as usize;
-            let k = itype * tab.n1 + jtype;
-            if rsq >= tab.cutsq[k] {
+            let Some(Near { j, jtype, wfd, .. }) = near::<D>(&tab.pairs, p.x, p.typ, xi, itype, jraw) else {
                 continue;
-            }
-            let h = tab.cut[k];
-            let ih = 1.0 / h;
-            let wfd = D::lucy_fd(h, rsq.sqrt(), ih, ih * ih);
+            };
             let kij = M::conductance(kappa_i, tab.kappa[jtype]);
             let de = (imass * p.mass[jtype]) / (rho_i * p.rho[j]) * kij * (t_i - temp[j]) * wfd;
             desph[i] += de;
@@ -556,7 +546,7 @@ impl HeatGasLiquid {
         }
         let mean = self.settings_or_err()?.mean;
         self.fill_temperatures(p)?;
-        let tab = Tables { n1, cut: &self.cut, cutsq, kappa: &self.kappa };
+        let tab = Tables { pairs: PairTables { n1, cut: &self.cut, cutsq, param: &[] }, kappa: &self.kappa };
         let temp = &self.temp[..];
         match (three_d, mean) {
             (false, MeanKind::Arithmetic) => exchange::<D2, Arithmetic, L>(tab, p, temp, desph, list, newton),

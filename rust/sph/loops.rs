@@ -31,20 +31,20 @@ impl PairTables<'_> {
 
 /// A neighbour j of atom i within the cutoff of their type pair, with the Lucy kernel's
 /// (1/r) dW/dr there.
-struct Near {
-    j: usize,
-    jtype: usize,
+pub(crate) struct Near {
+    pub j: usize,
+    pub jtype: usize,
     /// index of the type pair in the tables
-    k: usize,
-    del: [f64; 3],
-    rsq: f64,
-    h: f64,
-    wfd: f64,
+    pub k: usize,
+    pub del: [f64; 3],
+    pub rsq: f64,
+    pub h: f64,
+    pub wfd: f64,
 }
 
 /// The neighbour `jraw` of the atom at `xi` (type `itype`), if it is within the cutoff.
 #[inline(always)]
-fn near<D: Dim>(tab: &PairTables, x: &[[f64; 3]], typ: &[i32], xi: [f64; 3], itype: usize, jraw: i32) -> Option<Near> {
+pub(crate) fn near<D: Dim>(tab: &PairTables, x: &[[f64; 3]], typ: &[i32], xi: [f64; 3], itype: usize, jraw: i32) -> Option<Near> {
     let j = (jraw & NEIGHMASK) as usize;
     let del = sub(xi, x[j]);
     let rsq = dot(del, del);

@@ -218,12 +218,30 @@ fn particles<'a>(a: &'a DmpAtoms) -> Particles<'a> {
     }
 }
 
-fn pair_ref<'a>(p: *mut DmpPair) -> Result<&'a mut SphPair, UserError> {
+/// A style object for the C++ object that owns it (an opaque handle in C).
+fn new_handle<T>(object: T) -> *mut T {
+    Box::into_raw(Box::new(object))
+}
+
+/// The object behind a handle from [`new_handle`]; `what` names it in the error for null.
+fn handle<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T, UserError> {
     if p.is_null() {
-        return Err(UserError("lammps-dmp: pair style used before it was created".into()));
+        return Err(UserError(format!("lammps-dmp: {what} used before it was created")));
     }
-    // SAFETY: p came from dmp_pair_new and is owned by one C++ Pair.
-    Ok(unsafe { &mut (*p).0 })
+    // SAFETY: p came from new_handle and is owned, and used one call at a time, by one C++ object.
+    Ok(unsafe { &mut *p })
+}
+
+/// Free a handle from [`new_handle`] (null is a no-op).
+fn free_handle<T>(p: *mut T) {
+    if !p.is_null() {
+        // SAFETY: p came from new_handle and is freed once, by its owner.
+        drop(unsafe { Box::from_raw(p) });
+    }
+}
+
+fn pair_ref<'a>(p: *mut DmpPair) -> Result<&'a mut SphPair, UserError> {
+    handle(p, "pair style").map(|h| &mut h.0)
 }
 
 // ---------------------------------------------------------------------------------------
@@ -236,15 +254,12 @@ pub extern "C" fn dmp_pair_new(kind: c_int) -> *mut DmpPair {
     let Some(&k) = usize::try_from(kind).ok().and_then(|k| PairKind::ALL.get(k)) else {
         return std::ptr::null_mut();
     };
-    Box::into_raw(Box::new(DmpPair(SphPair::new(k))))
+    new_handle(DmpPair(SphPair::new(k)))
 }
 
 #[no_mangle]
 pub extern "C" fn dmp_pair_free(p: *mut DmpPair) {
-    if !p.is_null() {
-        // SAFETY: p came from dmp_pair_new and is freed once, by its owner.
-        drop(unsafe { Box::from_raw(p) });
-    }
+    free_handle(p)
 }
 
 #[no_mangle]
@@ -533,24 +548,17 @@ pub struct DmpBondTally {
 pub struct DmpBondKV(KelvinVoigt);
 
 fn bond_kv_ref<'a>(p: *mut DmpBondKV) -> Result<&'a mut KelvinVoigt, UserError> {
-    if p.is_null() {
-        return Err(UserError("lammps-dmp: bond style used before it was created".into()));
-    }
-    // SAFETY: p came from dmp_bond_kv_new and is owned by one C++ Bond.
-    Ok(unsafe { &mut (*p).0 })
+    handle(p, "bond style").map(|h| &mut h.0)
 }
 
 #[no_mangle]
 pub extern "C" fn dmp_bond_kv_new() -> *mut DmpBondKV {
-    Box::into_raw(Box::new(DmpBondKV(KelvinVoigt::new())))
+    new_handle(DmpBondKV(KelvinVoigt::new()))
 }
 
 #[no_mangle]
 pub extern "C" fn dmp_bond_kv_free(p: *mut DmpBondKV) {
-    if !p.is_null() {
-        // SAFETY: p came from dmp_bond_kv_new and is freed once, by its owner.
-        drop(unsafe { Box::from_raw(p) });
-    }
+    free_handle(p)
 }
 
 /// `bond_coeff N K r0 b`; `setflag`: LAMMPS' nbondtypes + 1 flags, marked for the types set.
@@ -686,24 +694,17 @@ pub extern "C" fn dmp_bond_kv_single(
 pub struct DmpHeatGasLiquid(HeatGasLiquid);
 
 fn heatgasliquid_ref<'a>(p: *mut DmpHeatGasLiquid) -> Result<&'a mut HeatGasLiquid, UserError> {
-    if p.is_null() {
-        return Err(UserError("lammps-dmp: pair style used before it was created".into()));
-    }
-    // SAFETY: p came from dmp_heatgasliquid_new and is owned by one C++ Pair.
-    Ok(unsafe { &mut (*p).0 })
+    handle(p, "pair style").map(|h| &mut h.0)
 }
 
 #[no_mangle]
 pub extern "C" fn dmp_heatgasliquid_new() -> *mut DmpHeatGasLiquid {
-    Box::into_raw(Box::new(DmpHeatGasLiquid(HeatGasLiquid::new())))
+    new_handle(DmpHeatGasLiquid(HeatGasLiquid::new()))
 }
 
 #[no_mangle]
 pub extern "C" fn dmp_heatgasliquid_free(p: *mut DmpHeatGasLiquid) {
-    if !p.is_null() {
-        // SAFETY: p came from dmp_heatgasliquid_new and is freed once, by its owner.
-        drop(unsafe { Box::from_raw(p) });
-    }
+    free_handle(p)
 }
 
 /// `pair_style sph/heatgasliquid args...`; `ntypes` 0 when no simulation box exists yet.

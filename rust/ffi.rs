@@ -401,10 +401,10 @@ pub extern "C" fn dmp_unpack(n: c_int, first: c_int, buf: *const f64, width: c_i
     let w = width.max(0) as usize;
     let n = n.max(0) as usize * w;
     let first = first.max(0) as usize * w;
-    if n == 0 || dst.is_null() {
+    let src = slice(buf, n);
+    if n == 0 || dst.is_null() || src.len() != n {
         return;
     }
-    let src = slice(buf, n);
     // SAFETY: dst has at least (first + n) * width elements (LAMMPS' ghost range).
     let out = unsafe { std::slice::from_raw_parts_mut(dst.add(first), n) };
     out.copy_from_slice(src);

@@ -16,4 +16,7 @@ pub mod sph;
 pub mod tally;
 pub mod vec3;
 
+#[cfg(test)]
+mod testing;
+
 pub mod ffi;

@@ -6,17 +6,7 @@ use super::*;
 use crate::bond::{EvTally, NoTally};
 use approx::assert_relative_eq;
 
-/// A small deterministic pseudo-random generator (no dependencies).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
-    }
-    fn vec3(&mut self, scale: f64) -> [f64; 3] {
-        [scale * (self.next() - 0.5), scale * (self.next() - 0.5), scale * (self.next() - 0.5)]
-    }
-}
+use crate::testing::Lcg;
 
 fn style(nbondtypes: usize, lines: &[&[&str]]) -> KelvinVoigt {
     let mut s = KelvinVoigt::new();

@@ -6,14 +6,7 @@ use crate::sph::kernel::{LUCY_FD_2D, LUCY_FD_3D};
 use crate::sph::OwnedList;
 use approx::assert_relative_eq;
 
-/// A small deterministic pseudo-random generator (no dependencies).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
-    }
-}
+use crate::testing::Lcg;
 
 struct Cloud {
     x: Vec<[f64; 3]>,

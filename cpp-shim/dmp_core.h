@@ -182,9 +182,11 @@ bool dmp_pair_compute(struct DmpPair *p, const struct DmpAtoms *atoms, const str
 
 /**
  * `sph/rhosum`: 1 if the density of the owned atoms was recomputed, 0 if not, -1 on error.
- * Owned atoms with `mask & frozen != 0` (`fix sph/fullstationary` groups) keep their density.
+ * Over a half list; with `newton` the ghosts' rho then hold sums for their owners (reverse
+ * communication with [`dmp_unpack_add`]). Atoms with `mask & frozen != 0` (`fix
+ * sph/fullstationary` groups) keep their density.
  */
-int dmp_pair_rho_sum(struct DmpPair *p, const struct DmpAtoms *atoms, const struct DmpNeighList *list, const double *cutsq, int dimension, int64_t ntimestep, const int *mask, int frozen, struct DmpError *err);
+int dmp_pair_rho_sum(struct DmpPair *p, const struct DmpAtoms *atoms, const struct DmpNeighList *list, const double *cutsq, int dimension, int newton, int64_t ntimestep, const int *mask, int frozen, struct DmpError *err);
 
 /**
  * Gather `width` values per atom, `src[list[k]*width ..]`, into `buf` (forward communication
@@ -196,6 +198,12 @@ int dmp_pack(int n, const int *list, const double *src, int width, int nall, dou
  * Scatter `buf` into `dst[first*width .. (first+n)*width]`.
  */
 void dmp_unpack(int n, int first, const double *buf, int width, double *dst);
+
+/**
+ * Reverse communication of a per-atom quantity: `dst[list[k]*width ..] += buf[k*width ..]`.
+ * Returns the number of doubles read, -1 on a bad index (nothing is added past it).
+ */
+int dmp_unpack_add(int n, const int *list, const double *buf, int width, int nall, double *dst);
 
 /**
  * Integrator stages: 0 setup (v_est = v), 1 initial, 2 final (fix sph);

@@ -1,5 +1,6 @@
-// lammps-dmp: plumbing of sph/rhosum: a full neighbour list, and the new densities of the
-// owned atoms sent to their ghost copies.
+// lammps-dmp: plumbing of sph/rhosum: a half neighbour list, the sums of pairs with a ghost
+// added to its owner (newton on), and the new densities of the owned atoms sent to their
+// ghost copies.
 #include "pair_sph_rhosum.h"
 
 #include "dmp_shim.h"
@@ -9,8 +10,11 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "force.h"
 #include "neigh_list.h"
 #include "update.h"
+
+#include <algorithm>
 
 using namespace LAMMPS_NS;
 using namespace dmp;
@@ -18,6 +22,7 @@ using namespace dmp;
 PairSPHRhoSum::PairSPHRhoSum(LAMMPS *lmp) : PairSPH(lmp, RHOSUM, "pair_style sph/rhosum"), frozen(0)
 {
   comm_forward = 1;
+  comm_reverse = 1;
 }
 
 void PairSPHRhoSum::init_style()
@@ -27,7 +32,7 @@ void PairSPHRhoSum::init_style()
   DmpError err;
   check(dmp_pair_init(core, nullptr, &err), err);
   frozen = fullstationary_groupbits(lmp);
-  request_list(true);
+  request_list(false);
 }
 
 void PairSPHRhoSum::compute(int eflag, int vflag)
@@ -36,9 +41,25 @@ void PairSPHRhoSum::compute(int eflag, int vflag)
   DmpAtoms a = atoms_view(atom);
   DmpNeighList l = {list->inum, list->ilist, list->numneigh, list->firstneigh};
   DmpError err;
-  int did = dmp_pair_rho_sum(core, &a, &l, cutsq[0], domain->dimension, update->ntimestep, atom->mask, frozen, &err);
+  int newton = force->newton_pair;
+  int did = dmp_pair_rho_sum(core, &a, &l, cutsq[0], domain->dimension, newton, update->ntimestep, atom->mask,
+                             frozen, &err);
   check(did >= 0, err, false);
-  if (did) comm->forward_comm_pair(this);
+  if (!did) return;
+  if (newton) comm->reverse_comm_pair(this);
+  comm->forward_comm_pair(this);
+}
+
+int PairSPHRhoSum::pack_reverse_comm(int n, int first, double *buf)
+{
+  std::copy(atom->rho + first, atom->rho + first + n, buf);
+  return n;
+}
+
+void PairSPHRhoSum::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  if (dmp_unpack_add(n, list, buf, 1, atom->nlocal + atom->nghost, atom->rho) < 0)
+    error->one(FLERR, std::string(name) + ": lammps-dmp internal error: reverse communication to an atom index out of range");
 }
 
 int PairSPHRhoSum::pack_forward_comm(int n, int *list, double *buf, int, int *)

@@ -13,6 +13,8 @@ class PairSPHRhoSum : public PairSPH {
   void init_style() override;
   int pack_forward_comm(int n, int *list, double *buf, int pbc_flag, int *pbc) override;
   void unpack_forward_comm(int n, int first, double *buf) override;
+  int pack_reverse_comm(int n, int first, double *buf) override;
+  void unpack_reverse_comm(int n, int *list, double *buf) override;
 
  private:
   int frozen;    // groups of fix sph/fullstationary: their density is kept

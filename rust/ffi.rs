@@ -352,7 +352,9 @@ pub extern "C" fn dmp_pair_compute(
 }
 
 /// `sph/rhosum`: 1 if the density of the owned atoms was recomputed, 0 if not, -1 on error.
-/// Owned atoms with `mask & frozen != 0` (`fix sph/fullstationary` groups) keep their density.
+/// Over a half list; with `newton` the ghosts' rho then hold sums for their owners (reverse
+/// communication with [`dmp_unpack_add`]). Atoms with `mask & frozen != 0` (`fix
+/// sph/fullstationary` groups) keep their density.
 #[no_mangle]
 #[allow(clippy::too_many_arguments)]
 pub extern "C" fn dmp_pair_rho_sum(
@@ -361,6 +363,7 @@ pub extern "C" fn dmp_pair_rho_sum(
     list: *const DmpNeighList,
     cutsq: *const f64,
     dimension: c_int,
+    newton: c_int,
     ntimestep: i64,
     mask: *const c_int,
     frozen: c_int,
@@ -379,7 +382,8 @@ pub extern "C" fn dmp_pair_rho_sum(
         let n1 = a.ntypes.max(0) as usize + 1;
         let cutsq = slice(cutsq, n1 * n1);
         let keep = if frozen != 0 { Some((slice(mask, nall), frozen)) } else { None };
-        did = pair.rho_sum(x, typ, mass, rho, &raw_list(l, nall), cutsq, dimension == 3, ntimestep, keep)?;
+        let local = (a.nlocal.clamp(0, a.nall.max(0)) as usize, newton != 0);
+        did = pair.rho_sum(x, typ, mass, rho, &raw_list(l, nall), cutsq, dimension == 3, local, ntimestep, keep)?;
         Ok(())
     });
     if !ok {
@@ -423,6 +427,25 @@ pub extern "C" fn dmp_unpack(n: c_int, first: c_int, buf: *const f64, width: c_i
     // SAFETY: dst has at least (first + n) * width elements (LAMMPS' ghost range).
     let out = unsafe { std::slice::from_raw_parts_mut(dst.add(first), n) };
     out.copy_from_slice(src);
+}
+
+/// Reverse communication of a per-atom quantity: `dst[list[k]*width ..] += buf[k*width ..]`.
+/// Returns the number of doubles read, -1 on a bad index (nothing is added past it).
+#[no_mangle]
+pub extern "C" fn dmp_unpack_add(n: c_int, list: *const c_int, buf: *const f64, width: c_int, nall: c_int, dst: *mut f64) -> c_int {
+    let w = width.max(0) as usize;
+    let idx = slice(list, n.max(0) as usize);
+    let src = slice(buf, idx.len() * w);
+    let dst = slice_mut(dst, nall.max(0) as usize * w);
+    for (s, &i) in src.chunks_exact(w.max(1)).zip(idx) {
+        let Some(d) = (i as usize).checked_mul(w).and_then(|k| dst.get_mut(k..k + w)) else {
+            return -1;
+        };
+        for (d, s) in d.iter_mut().zip(s) {
+            *d += s;
+        }
+    }
+    (idx.len() * w) as c_int
 }
 
 // ---------------------------------------------------------------------------------------

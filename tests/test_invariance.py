@@ -103,6 +103,22 @@ CASES = {
              "compute rho all sph/rho/atom\ncompute e all sph/e/atom\ncompute t all sph/t/atom\n"
              "compute rs all reduce sum c_rho\ncompute es all reduce sum c_e\ncompute ts all reduce sum c_t",
         columns="c_rs c_es c_ts"),
+    # sph/rhosum sums over a half list: ghost sums reach their owners by reverse communication
+    # with newton on, each rank sums its own pairs with newton off; walls keep their density
+    "rhosum-types-fullstationary": dict(
+        dim=2, ntypes=2, uy=0.0,
+        types="region wall block INF INF INF {wall} INF INF\nset region wall type 2\ngroup fluid type 1\ngroup wall type 2",
+        body="pair_style hybrid/overlay sph/rhosum 1 sph/taitwater\n"
+             "pair_coeff 1 1 sph/rhosum 2.5\npair_coeff * * sph/taitwater 1.0 10.0 0.2 2.5\n"
+             "fix 1 fluid sph\nfix 2 wall sph/fullstationary\n"
+             "compute rho all sph/rho/atom\ncompute rs all reduce sum c_rho",
+        columns="c_rs"),
+    "rhosum-3d-newton-off": dict(
+        dim=3, newton="off",
+        body="pair_style hybrid/overlay sph/rhosum 2 sph/taitwater\n"
+             "pair_coeff * * sph/rhosum 2.1\npair_coeff * * sph/taitwater 1.0 10.0 0.1 2.1\n"
+             "fix 1 all sph\ncompute rho all sph/rho/atom\ncompute rs all reduce sum c_rho",
+        columns="c_rs"),
     "nasgliquid-newton-off": dict(
         dim=2, newton="off", e=304.9,
         body="pair_style sph/nasgliquid\npair_coeff * * 12.0 0.1 2.5 2.0 1.5 1.19 70 0.3 -2 0.1\n"

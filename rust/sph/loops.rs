@@ -387,18 +387,49 @@ pub fn heat_conduction<K: Kernel, L: NeighborList>(tab: &TypePairs, p: &Particle
     }
 }
 
-/// Density by summation over a full neighbour list, with the quartic kernel (`WENDLAND`: the
-/// Wendland C2 kernel) and the self-contribution m_i W(0) (h of the i–i pair), as
-/// `sph/rhosum`. Atoms whose mask has a bit of `keep = (mask, bits)` keep their density.
+/// Density by summation, as `sph/rhosum`: ρ_i = m_i W(0) + Σ_j m_j W(r_ij), with the quartic
+/// kernel (`WENDLAND`: the Wendland C2 kernel) and the self-contribution's h that of the i–i
+/// pair. Over a half neighbour list, each pair's W is computed once and added to both atoms:
+/// upstream sums over a full list, which costs the kernel twice per pair and LAMMPS a full list
+/// build; the sum here is the same up to the order of the additions (last bits).
+///
+/// The ghost entries `rho[nlocal..]` receive the contributions of pairs with a ghost; with
+/// `newton` they start from zero and the caller adds them to their owners (reverse
+/// communication), without it the ghosts' values are left to the forward communication
+/// that follows (the pair is in both ranks' lists). Atoms whose mask has a bit of
+/// `keep = (mask, bits)` keep their density and receive nothing (ghost copies included, so
+/// the reverse communication brings them +0.0); their neighbours still count them.
 pub fn rho_sum<D: Dim, L: NeighborList, const WENDLAND: bool>(
     tab: &TypePairs,
     x: &[[f64; 3]],
     typ: &[i32],
     rho: &mut [f64],
     list: &L,
+    nlocal: usize,
+    newton: bool,
     keep: Option<(&[i32], i32)>,
 ) {
-    let kept = |i: usize| keep.is_some_and(|(mask, bits)| mask[i] & bits != 0);
+    if newton {
+        let first = nlocal.min(rho.len());
+        rho[first..].fill(0.0);
+    }
+    match keep {
+        None => rho_sum_pairs::<D, L, WENDLAND, false>(tab, x, typ, rho, list, &[], 0),
+        Some((mask, bits)) => rho_sum_pairs::<D, L, WENDLAND, true>(tab, x, typ, rho, list, mask, bits),
+    }
+}
+
+#[inline(always)]
+fn rho_sum_pairs<D: Dim, L: NeighborList, const WENDLAND: bool, const KEEP: bool>(
+    tab: &TypePairs,
+    x: &[[f64; 3]],
+    typ: &[i32],
+    rho: &mut [f64],
+    list: &L,
+    mask: &[i32],
+    bits: i32,
+) {
+    let kept = |i: usize| KEEP && mask[i] & bits != 0;
     for ii in 0..list.len() {
         let i = list.atom(ii);
         if kept(i) {
@@ -410,22 +441,27 @@ pub fn rho_sum<D: Dim, L: NeighborList, const WENDLAND: bool>(
     }
     for ii in 0..list.len() {
         let i = list.atom(ii);
-        if kept(i) {
-            continue;
-        }
         let xi = x[i];
-        let row = tab.row(typ[i] as usize);
-        let mut rho_i = rho[i];
+        let itype = typ[i] as usize;
+        let row = tab.row(itype);
+        let mi = row[itype].jmass;
+        let mut rho_i = 0.0;
         for &jraw in list.neighbors(i) {
             let j = (jraw & NEIGHMASK) as usize;
             let del = sub(xi, x[j]);
             let rsq = dot(del, del);
             let pc = &row[typ[j] as usize];
-            // adding +0.0 for a neighbour beyond the cutoff leaves rho_i (> 0) as it is, and
-            // spares a branch that would be mispredicted on the neighbour skin
+            // no branch on the cutoff (mispredicted on the neighbour skin): beyond it both
+            // atoms receive +0.0
             let w = if WENDLAND { wendland_w_sq::<D>(rsq, pc.ih, pc.ihsq) } else { D::quartic_w(rsq, pc.ih, pc.ihsq) };
-            rho_i += keep_if(rsq < pc.cutsq, pc.jmass * w);
+            let w = keep_if(rsq < pc.cutsq, w);
+            rho_i += pc.jmass * w;
+            if !kept(j) {
+                rho[j] += mi * w;
+            }
         }
-        rho[i] = rho_i;
+        if !kept(i) {
+            rho[i] += rho_i;
+        }
     }
 }

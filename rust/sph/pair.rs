@@ -642,8 +642,10 @@ impl SphPair {
     }
 
     /// `sph/rhosum`: recompute the density of the owned atoms when `ntimestep` is a multiple
-    /// of nstep, except for atoms whose mask has a bit of `keep = (mask, bits)` (walls of
-    /// `fix sph/fullstationary`). Returns whether it did (the caller then updates the ghosts).
+    /// of nstep, over a half neighbour list, except for atoms whose mask has a bit of
+    /// `keep = (mask, bits)` (walls of `fix sph/fullstationary`). Returns whether it did: the
+    /// caller then adds the ghosts' sums to their owners if `newton` (see [`loops::rho_sum`])
+    /// and updates the ghosts.
     #[allow(clippy::too_many_arguments)]
     pub fn rho_sum<L: NeighborList>(
         &self,
@@ -654,6 +656,7 @@ impl SphPair {
         list: &L,
         cutsq: &[f64],
         three_d: bool,
+        (nlocal, newton): (usize, bool),
         ntimestep: i64,
         keep: Option<(&[i32], i32)>,
     ) -> Result<bool> {
@@ -666,11 +669,12 @@ impl SphPair {
                 return Err(UserError("lammps-dmp internal error: atom masks shorter than the atoms".into()));
             }
         }
+        let (n, nt) = (nlocal, newton);
         match (three_d, self.kernel) {
-            (true, KernelKind::Standard) => loops::rho_sum::<D3, L, false>(tab, x, typ, rho, list, keep),
-            (false, KernelKind::Standard) => loops::rho_sum::<D2, L, false>(tab, x, typ, rho, list, keep),
-            (true, KernelKind::Wendland) => loops::rho_sum::<D3, L, true>(tab, x, typ, rho, list, keep),
-            (false, KernelKind::Wendland) => loops::rho_sum::<D2, L, true>(tab, x, typ, rho, list, keep),
+            (true, KernelKind::Standard) => loops::rho_sum::<D3, L, false>(tab, x, typ, rho, list, n, nt, keep),
+            (false, KernelKind::Standard) => loops::rho_sum::<D2, L, false>(tab, x, typ, rho, list, n, nt, keep),
+            (true, KernelKind::Wendland) => loops::rho_sum::<D3, L, true>(tab, x, typ, rho, list, n, nt, keep),
+            (false, KernelKind::Wendland) => loops::rho_sum::<D2, L, true>(tab, x, typ, rho, list, n, nt, keep),
         }
         Ok(true)
     }

@@ -117,6 +117,10 @@ def cases(mode):
         box_case("box 1e5 morris", 46, steps(100), "morris"),
         box_case("box 1e5 idealgas", 46, steps(100), "idealgas"),
         box_case("box 1e5 lj", 46, steps(100), "lj"),
+        # without viscosity lammps-dmp drops the viscous term from its loops (upstream evaluates
+        # it as zeros)
+        box_case("box 1e5 inviscid", 46, steps(100), vscale=0),
+        box_case("box 1e5 morris inviscid", 46, steps(100), "morris", vscale=0),
         # lammps-dmp only: what the options cost against the same box without them
         box_case("box 1e5 arrhenius", 46, steps(100), base="box 1e5", law="arrhenius"),
         box_case("box 1e5 morris arrhenius", 46, steps(100), "morris", base="box 1e5 morris", law="arrhenius"),

@@ -132,6 +132,9 @@ impl TypePairs {
 /// the two atoms' own (temperature-dependent) viscosities. A loop parameter, so the choice is
 /// made once per compute.
 pub trait Viscous {
+    /// No pair is viscous (every interacting type pair has a zero `pair_coeff` viscosity and
+    /// no law): the loops skip the viscous term, whose value would be an exact zero.
+    const NONE: bool = false;
     /// The per-atom coefficient of atom i (what `alpha`/`mu_sum` take as `ai`; 0 if unused).
     fn atom(&self, i: usize) -> f64;
     /// Monaghan's α_ij for the pair (i, j) of type pair `pc`, `ai` = `self.atom(i)`.
@@ -142,6 +145,25 @@ pub trait Viscous {
 
 /// Every pair uses its `pair_coeff` viscosity (upstream's SPH).
 pub struct TypePairViscosity;
+
+/// Every interacting type pair has zero `pair_coeff` viscosity and none a law.
+pub struct Inviscid;
+
+impl Viscous for Inviscid {
+    const NONE: bool = true;
+    #[inline(always)]
+    fn atom(&self, _i: usize) -> f64 {
+        0.0
+    }
+    #[inline(always)]
+    fn alpha(&self, _pc: &PairConst, _ai: f64, _j: usize) -> f64 {
+        0.0
+    }
+    #[inline(always)]
+    fn mu_sum(&self, _pc: &PairConst, _ai: f64, _j: usize) -> f64 {
+        0.0
+    }
+}
 
 impl Viscous for TypePairViscosity {
     #[inline(always)]
@@ -262,9 +284,13 @@ pub fn monaghan<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: 
             // evaluated for every pair and kept (times 1.0) for approaching ones: a branch here
             // is mispredicted about every other pair. Times 0.0 it is a zero (-0.0 where the
             // term is negative), which leaves fi + fj as it is, the sign of an exact zero aside.
-            let mu = pc.h * dvdr / (rsq + pc.eps_h2);
-            let fvisc = -visc.alpha(pc, ai, j) * (ci + cj) * mu / (rhoi + rho[j]) * (dvdr < 0.0) as u8 as f64;
-            let fpair = -pc.mimj * (fi + fj + fvisc) * wfd;
+            let fpair = if V::NONE {
+                -pc.mimj * (fi + fj) * wfd
+            } else {
+                let mu = pc.h * dvdr / (rsq + pc.eps_h2);
+                let fvisc = -visc.alpha(pc, ai, j) * (ci + cj) * mu / (rhoi + rho[j]) * (dvdr < 0.0) as u8 as f64;
+                -pc.mimj * (fi + fj + fvisc) * wfd
+            };
             let de = -0.5 * fpair * dvdr;
 
             fsum[0] += del[0] * fpair;
@@ -328,21 +354,27 @@ pub fn morris<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
             let fj = state[j][0];
             let vel = sub(vi, v[j]);
             let dvdr = dot(del, vel);
-            let mut fvisc = visc.mu_sum(pc, ai, j) / (rhoi * rho[j]);
-            fvisc *= pc.mimj * wfd;
             let fpair = -pc.mimj * (fi + fj) * wfd;
-            let de = -0.5 * (fpair * dvdr + fvisc * dot(vel, vel));
+            // the pair's force and energy rate; without viscosity the viscous parts are zeros
+            let (fij, de) = if V::NONE {
+                ([del[0] * fpair, del[1] * fpair, del[2] * fpair], -0.5 * (fpair * dvdr))
+            } else {
+                let mut fvisc = visc.mu_sum(pc, ai, j) / (rhoi * rho[j]);
+                fvisc *= pc.mimj * wfd;
+                let fij = [del[0] * fpair + vel[0] * fvisc, del[1] * fpair + vel[1] * fvisc, del[2] * fpair + vel[2] * fvisc];
+                (fij, -0.5 * (fpair * dvdr + fvisc * dot(vel, vel)))
+            };
 
-            fsum[0] += del[0] * fpair + vel[0] * fvisc;
-            fsum[1] += del[1] * fpair + vel[1] * fvisc;
-            fsum[2] += del[2] * fpair + vel[2] * fvisc;
+            fsum[0] += fij[0];
+            fsum[1] += fij[1];
+            fsum[2] += fij[2];
             drho_i += pc.jmass * dvdr * wfd;
             de_i += de;
             if newton || j < nlocal {
                 let fj = &mut f[j];
-                fj[0] -= del[0] * fpair + vel[0] * fvisc;
-                fj[1] -= del[1] * fpair + vel[1] * fvisc;
-                fj[2] -= del[2] * fpair + vel[2] * fvisc;
+                fj[0] -= fij[0];
+                fj[1] -= fij[1];
+                fj[2] -= fij[2];
                 desph[j] += de;
                 drho[j] += imass * dvdr * wfd;
             }

@@ -5,7 +5,7 @@ use super::eos::{
     ideal_gas_state, lennard_jones_state, nasg_pressure, nasg_temperature, tait_b, tait_p_over_rho2, NasgParams,
 };
 use super::kernel::{KernelKind, Lucy, Wendland, D2, D3};
-use super::loops::{self, AllPairsAtomViscosity, SomePairsAtomViscosity, TypePairViscosity, TypePairs};
+use super::loops::{self, AllPairsAtomViscosity, Inviscid, SomePairsAtomViscosity, TypePairViscosity, TypePairs};
 use super::viscosity::{atom_viscosity, fault_message, ViscosityModel, ViscosityRules};
 use super::{NeighborList, Particles, Rates};
 use crate::args::{Args, Bound, Result, UserError};
@@ -610,6 +610,8 @@ impl SphPair {
         let all_visc = AllPairsAtomViscosity { a: &self.visc_atom };
         // every pair that can interact (cut² > 0) has laws on both types: no test per pair
         let every = per_atom && tab.pairs.iter().zip(&self.law_pair).all(|(pc, &law)| law || pc.cutsq <= 0.0);
+        // no pair that can interact is viscous: the loops drop the viscous term
+        let inviscid = !per_atom && tab.pairs.iter().all(|pc| pc.param == 0.0 || pc.cutsq <= 0.0);
         let want_virial = virial.global.is_some() || virial.per_atom.is_some();
         let mut vt = VirialTally { nlocal: p.nlocal, newton, global: virial.global, per_atom: virial.per_atom };
         macro_rules! run {
@@ -627,12 +629,15 @@ impl SphPair {
             };
         }
         match (self.kind, per_atom, every) {
+            (PairKind::TaitWater | PairKind::IdealGas | PairKind::NasgLiquid, false, _) if inviscid => run!(monaghan, &Inviscid, false),
             (PairKind::TaitWater | PairKind::IdealGas | PairKind::NasgLiquid, false, _) => run!(monaghan, &TypePairViscosity, false),
             (PairKind::TaitWater | PairKind::IdealGas | PairKind::NasgLiquid, true, false) => run!(monaghan, &some_visc, false),
             (PairKind::TaitWater | PairKind::IdealGas | PairKind::NasgLiquid, true, true) => run!(monaghan, &all_visc, false),
+            (PairKind::Lj, false, _) if inviscid => run!(monaghan, &Inviscid, true),
             (PairKind::Lj, false, _) => run!(monaghan, &TypePairViscosity, true),
             (PairKind::Lj, true, false) => run!(monaghan, &some_visc, true),
             (PairKind::Lj, true, true) => run!(monaghan, &all_visc, true),
+            (PairKind::TaitWaterMorris, false, _) if inviscid => run!(morris, &Inviscid,),
             (PairKind::TaitWaterMorris, false, _) => run!(morris, &TypePairViscosity,),
             (PairKind::TaitWaterMorris, true, false) => run!(morris, &some_visc,),
             (PairKind::TaitWaterMorris, true, true) => run!(morris, &all_visc,),

@@ -720,3 +720,47 @@ fn an_atom_outside_its_law_is_named_with_its_temperature() {
     let mut rates = Rates { f: &mut f, drho: &mut d, desph: &mut e };
     p.compute(&parts, &mut rates, &list, &cutsq, false, true, VirialRequest::default()).unwrap();
 }
+
+/// With zero viscosity on every type pair the loops drop the viscous term (`Inviscid`): the
+/// forces, drho and desph must equal the general loop's, which evaluates the term as zeros.
+#[test]
+fn inviscid_loops_equal_the_viscous_loops_at_zero_viscosity() {
+    let cases: [(PairKind, &[&str]); 4] = [
+        (PairKind::TaitWater, &["*", "*", "1.0", "10", "0.0", "0.45"]),
+        (PairKind::TaitWaterMorris, &["*", "*", "1.0", "10", "0.0", "0.45"]),
+        (PairKind::IdealGas, &["*", "*", "0.0", "0.45"]),
+        (PairKind::Lj, &["*", "*", "0.0", "0.45"]),
+    ];
+    for three_d in [false, true] {
+        for (kind, coeff) in cases {
+            let mut p = style(kind, 2, &[coeff], &[]);
+            let c = Cloud::random(50, three_d, 11, 2);
+            let list = c.half_list();
+            let got = eval(&mut p, &c, &list, three_d);
+            let parts = c.particles();
+            p.fill_state(&parts).unwrap();
+            let tab = p.tables(&p.cutsq_of_set_pairs(), &c.mass).unwrap();
+            let n = c.x.len();
+            let mut want = Out { f: vec![[0.0; 3]; n], drho: vec![0.0; n], desph: vec![0.0; n] };
+            let mut r = Rates { f: &mut want.f, drho: &mut want.drho, desph: &mut want.desph };
+            macro_rules! general {
+                ($k:ty) => {
+                    match kind {
+                        PairKind::TaitWaterMorris => loops::morris::<$k, _, _, _>(&tab, &TypePairViscosity, &p.state, &parts, &mut r, &list, true, &mut NoTally),
+                        PairKind::Lj => loops::monaghan::<$k, _, _, _, true>(&tab, &TypePairViscosity, &p.state, &parts, &mut r, &list, true, &mut NoTally),
+                        _ => loops::monaghan::<$k, _, _, _, false>(&tab, &TypePairViscosity, &p.state, &parts, &mut r, &list, true, &mut NoTally),
+                    }
+                };
+            }
+            if three_d {
+                general!(Lucy<D3>)
+            } else {
+                general!(Lucy<D2>)
+            }
+            assert!(got.f.iter().any(|f| f[0] != 0.0), "{kind:?}: no force");
+            assert_eq!(got.f, want.f, "{kind:?} forces (3D {three_d})");
+            assert_eq!(got.drho, want.drho, "{kind:?} drho");
+            assert_eq!(got.desph, want.desph, "{kind:?} desph");
+        }
+    }
+}

@@ -79,6 +79,9 @@ fn main() {
         .define("OMPI_SKIP_MPICXX", "1")
         .flag("-std=c++11")
         .flag_if_supported("-Wno-unused-parameter")
+        // ERROR lines name the shim's sources as cpp-shim/<file>.cpp, as LAMMPS' own name src/...,
+        // wherever the package was built
+        .flag_if_supported(format!("-ffile-prefix-map={}/=", manifest.display()))
         .warnings(true);
     for d in mpi_include_dirs() {
         b.include(d);

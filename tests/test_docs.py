@@ -48,7 +48,7 @@ EXTRA_PAGES = ["README.md", "lmp-dmp.md", "python.md"]
 PENDING = set()
 # the registration tables of register.cpp and the page prefix of each kind of style
 TABLES = {"pairs": "pair", "bonds": "bond", "fixes": "fix", "computes": "compute", "commands": "command"}
-SOURCE_SUFFIX = re.compile(r" \((?:/[^()]*|src/[^()]*)\.(?:cpp|h):\d+\)$")
+SOURCE_SUFFIX = re.compile(r" \((?:/[^()]*|src/[^()]*|cpp-shim/[^()]*)\.(?:cpp|h):\d+\)$")
 ERROR_PREFIX = re.compile(r"^ERROR(?: on proc \d+)?: ")
 
 

@@ -125,6 +125,8 @@ def cases(mode):
         box_case("box 1e5 arrhenius", 46, steps(100), base="box 1e5", law="arrhenius"),
         box_case("box 1e5 morris arrhenius", 46, steps(100), "morris", base="box 1e5 morris", law="arrhenius"),
         box_case("box 1e5 wendland", 46, steps(100), base="box 1e5", kernel="wendland"),
+        # the virial tally costs only on the steps whose thermo output needs the pressure
+        box_case("box 1e5 virial every step", 46, steps(100), base="box 1e5", every=1),
     ]
     if mode == "quick":
         out = [c for c in out if c.name != "box 1e6"]

@@ -421,52 +421,77 @@ impl SphPair {
     }
 
     /// Fill the per-atom (P/ρ², c) of the style's equation of state, and reject an owned atom
-    /// whose state is not finite before it can spread.
+    /// whose density, energy or state is not one SPH can work with (see [`Self::check_owned`])
+    /// before it can spread. The check is folded into the fill (one pass over the atoms); the
+    /// atom is named by a second look only when there is one.
     fn fill_state(&mut self, p: &Particles) -> Result<()> {
         let nall = p.x.len();
         self.state.resize(nall, [0.0; 2]);
+        let (active, state) = (&self.active[..], &mut self.state[..]);
+        let (rho0, b, c0) = (&self.rho0[..], &self.b[..], &self.c0[..]);
+        let ok = match self.kind {
+            PairKind::TaitWater | PairKind::TaitWaterMorris => {
+                fill_eos(state, active, p, |k, t| [tait_p_over_rho2(p.rho[k], rho0[t], b[t]), c0[t]])
+            }
+            PairKind::IdealGas => fill_eos(state, active, p, |k, t| {
+                let (f, c) = ideal_gas_state(p.rho[k], p.esph[k], p.mass[t]);
+                [f, c]
+            }),
+            PairKind::Lj => fill_eos(state, active, p, |k, _| {
+                let (pr, c) = lennard_jones_state(p.rho[k], p.esph[k] / p.cv[k]);
+                [pr / (p.rho[k] * p.rho[k]), c]
+            }),
+            PairKind::NasgLiquid => return self.fill_nasg_state(p),
+            PairKind::RhoSum | PairKind::HeatConduction => {
+                state.fill([0.0; 2]);
+                true
+            }
+        };
+        if ok {
+            return Ok(());
+        }
+        self.check_owned(p)?;
+        let k = (0..p.nlocal.min(nall)).find(|&k| !(self.state[k][0].is_finite() && self.state[k][1].is_finite()));
+        Err(self.state_fault(p, k.unwrap_or(0)))
+    }
+
+    /// The error for an owned atom `k` whose (P/ρ², c) is not finite.
+    fn state_fault(&self, p: &Particles, k: usize) -> UserError {
+        let s = self.state.get(k).copied().unwrap_or([f64::NAN; 2]);
+        UserError(format!(
+            "{}: atom {} has a state its equation of state cannot represent \
+             (rho = {:?}, esph = {:?}{}): P/rho^2 = {:?}, c = {:?}",
+            self.kind.label(),
+            p.tag.get(k).copied().unwrap_or(-1),
+            p.rho.get(k).copied().unwrap_or(f64::NAN),
+            p.esph.get(k).copied().unwrap_or(f64::NAN),
+            if self.kind == PairKind::Lj { format!(", cv = {:?}", p.cv.get(k).copied().unwrap_or(f64::NAN)) } else { String::new() },
+            s[0],
+            s[1]
+        ))
+    }
+
+    /// [`Self::fill_state`] for `sph/nasgliquid`, whose owned atoms are also checked against
+    /// the limits of the NASG state (one by one: the check names the limit crossed).
+    fn fill_nasg_state(&mut self, p: &Particles) -> Result<()> {
+        self.check_owned(p)?;
+        let nall = p.x.len();
         for k in 0..nall {
             let t = p.typ[k] as usize;
             if !self.active.get(t).copied().unwrap_or(false) {
                 self.state[k] = [f64::NAN; 2];
                 continue;
             }
-            let s = match self.kind {
-                PairKind::TaitWater | PairKind::TaitWaterMorris => {
-                    [tait_p_over_rho2(p.rho[k], self.rho0[t], self.b[t]), self.c0[t]]
-                }
-                PairKind::IdealGas => {
-                    let (f, c) = ideal_gas_state(p.rho[k], p.esph[k], p.mass[t]);
-                    [f, c]
-                }
-                PairKind::Lj => {
-                    let (pr, c) = lennard_jones_state(p.rho[k], p.esph[k] / p.cv[k]);
-                    [pr / (p.rho[k] * p.rho[k]), c]
-                }
-                PairKind::NasgLiquid => {
-                    let n = &self.nasg[t];
-                    let e = p.esph[k] / p.mass[t];
-                    if k < p.nlocal {
-                        self.check_nasg_state(p, k, e, n)?;
-                    }
-                    [nasg_pressure(p.rho[k], e, n) / (p.rho[k] * p.rho[k]), self.c0[t]]
-                }
-                PairKind::RhoSum | PairKind::HeatConduction => [0.0; 2],
-            };
-            if k < p.nlocal && !(s[0].is_finite() && s[1].is_finite()) {
-                return Err(UserError(format!(
-                    "{}: atom {} has a state its equation of state cannot represent \
-                     (rho = {:?}, esph = {:?}{}): P/rho^2 = {:?}, c = {:?}",
-                    self.kind.label(),
-                    p.tag.get(k).copied().unwrap_or(-1),
-                    p.rho[k],
-                    p.esph[k],
-                    if self.kind == PairKind::Lj { format!(", cv = {:?}", p.cv[k]) } else { String::new() },
-                    s[0],
-                    s[1]
-                )));
+            let n = &self.nasg[t];
+            let e = p.esph[k] / p.mass[t];
+            if k < p.nlocal {
+                self.check_nasg_state(p, k, e, n)?;
             }
+            let s = [nasg_pressure(p.rho[k], e, n) / (p.rho[k] * p.rho[k]), self.c0[t]];
             self.state[k] = s;
+            if k < p.nlocal && !(s[0].is_finite() && s[1].is_finite()) {
+                return Err(self.state_fault(p, k));
+            }
         }
         Ok(())
     }
@@ -585,8 +610,8 @@ impl SphPair {
         newton: bool,
         virial: VirialRequest,
     ) -> Result<()> {
-        self.check_owned(p)?;
         if self.kind == PairKind::HeatConduction {
+            self.check_owned(p)?;
             let tab = self.tables(cutsq, p.mass)?;
             match (three_d, self.kernel) {
                 (true, KernelKind::Standard) => loops::heat_conduction::<Lucy<D3>, L>(&tab, p, out.desph, list, newton),
@@ -683,6 +708,27 @@ impl SphPair {
         }
         Ok(true)
     }
+}
+
+/// Fill `state[k] = eos(k, type)` for every atom (NaN for types the style does not cover) and
+/// tell whether every owned atom of the style has ρ > 0 and finite ρ, E and state: a
+/// branch-free check, so the fill stays one pass.
+#[inline(always)]
+fn fill_eos(state: &mut [[f64; 2]], active: &[bool], p: &Particles, eos: impl Fn(usize, usize) -> [f64; 2]) -> bool {
+    let nlocal = p.nlocal.min(state.len());
+    let mut ok = true;
+    for (k, sk) in state.iter_mut().enumerate() {
+        let t = p.typ[k] as usize;
+        let on = active.get(t).copied().unwrap_or(false);
+        let s = if on { eos(k, t) } else { [f64::NAN; 2] };
+        if k < nlocal {
+            let (rho, e) = (p.rho[k], p.esph.get(k).copied().unwrap_or(0.0));
+            let good = rho > 0.0 && rho.is_finite() && e.is_finite() && s[0].is_finite() && s[1].is_finite();
+            ok &= good | !on;
+        }
+        *sk = s;
+    }
+    ok
 }
 
 #[cfg(test)]

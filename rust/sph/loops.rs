@@ -252,8 +252,11 @@ pub fn monaghan<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: 
     tally: &mut T,
 ) {
     let nlocal = p.nlocal;
-    let (x, v, rho, typ) = (p.x, p.v, p.rho, p.typ);
-    let (f, drho, desph) = (&mut *out.f, &mut *out.drho, &mut *out.desph);
+    // every per-atom array cut to the atoms' count, so that one test of j per neighbour lets
+    // the compiler drop the bounds checks of the arrays it indexes
+    let nall = p.x.len();
+    let (x, v, rho, typ, state) = (p.x, &p.v[..nall], &p.rho[..nall], &p.typ[..nall], &state[..nall]);
+    let (f, drho, desph) = (&mut out.f[..nall], &mut out.drho[..nall], &mut out.desph[..nall]);
     for ii in 0..list.len() {
         let i = list.atom(ii);
         let xi = x[i];
@@ -267,6 +270,7 @@ pub fn monaghan<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: 
         let (mut fsum, mut drho_i, mut de_i) = (f[i], drho[i], desph[i]);
         for &jraw in list.neighbors(i) {
             let j = (jraw & NEIGHMASK) as usize;
+            assert!(j < nall, "neighbour index {j} beyond the {nall} atoms");
             let del = sub(xi, x[j]);
             let rsq = dot(del, del);
             let pc = &row[typ[j] as usize];
@@ -329,8 +333,11 @@ pub fn morris<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
     tally: &mut T,
 ) {
     let nlocal = p.nlocal;
-    let (x, v, rho, typ) = (p.x, p.v, p.rho, p.typ);
-    let (f, drho, desph) = (&mut *out.f, &mut *out.drho, &mut *out.desph);
+    // every per-atom array cut to the atoms' count, so that one test of j per neighbour lets
+    // the compiler drop the bounds checks of the arrays it indexes
+    let nall = p.x.len();
+    let (x, v, rho, typ, state) = (p.x, &p.v[..nall], &p.rho[..nall], &p.typ[..nall], &state[..nall]);
+    let (f, drho, desph) = (&mut out.f[..nall], &mut out.drho[..nall], &mut out.desph[..nall]);
     for ii in 0..list.len() {
         let i = list.atom(ii);
         let xi = x[i];
@@ -344,6 +351,7 @@ pub fn morris<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
         let (mut fsum, mut drho_i, mut de_i) = (f[i], drho[i], desph[i]);
         for &jraw in list.neighbors(i) {
             let j = (jraw & NEIGHMASK) as usize;
+            assert!(j < nall, "neighbour index {j} beyond the {nall} atoms");
             let del = sub(xi, x[j]);
             let rsq = dot(del, del);
             let pc = &row[typ[j] as usize];
@@ -391,7 +399,9 @@ pub fn morris<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
 /// dE_i/dt += 2 m_i m_j/(m_i + m_j) (ρ_i + ρ_j)/(ρ_i ρ_j) D (E_i − E_j) F_ij, the opposite for j.
 pub fn heat_conduction<K: Kernel, L: NeighborList>(tab: &TypePairs, p: &Particles, desph: &mut [f64], list: &L, newton: bool) {
     let nlocal = p.nlocal;
-    let (x, rho, esph, typ) = (p.x, p.rho, p.esph, p.typ);
+    let nall = p.x.len();
+    let (x, rho, esph, typ) = (p.x, &p.rho[..nall], &p.esph[..nall], &p.typ[..nall]);
+    let desph = &mut desph[..nall];
     for ii in 0..list.len() {
         let i = list.atom(ii);
         let xi = x[i];
@@ -400,6 +410,7 @@ pub fn heat_conduction<K: Kernel, L: NeighborList>(tab: &TypePairs, p: &Particle
         let mut de_i = desph[i];
         for &jraw in list.neighbors(i) {
             let j = (jraw & NEIGHMASK) as usize;
+            assert!(j < nall, "neighbour index {j} beyond the {nall} atoms");
             let del = sub(xi, x[j]);
             let rsq = dot(del, del);
             let pc = &row[typ[j] as usize];
@@ -461,6 +472,9 @@ fn rho_sum_pairs<D: Dim, L: NeighborList, const WENDLAND: bool, const KEEP: bool
     mask: &[i32],
     bits: i32,
 ) {
+    let nall = rho.len();
+    let (x, typ) = (&x[..nall], &typ[..nall]);
+    let mask = if KEEP { &mask[..nall] } else { mask };
     let kept = |i: usize| KEEP && mask[i] & bits != 0;
     for ii in 0..list.len() {
         let i = list.atom(ii);
@@ -480,6 +494,7 @@ fn rho_sum_pairs<D: Dim, L: NeighborList, const WENDLAND: bool, const KEEP: bool
         let mut rho_i = 0.0;
         for &jraw in list.neighbors(i) {
             let j = (jraw & NEIGHMASK) as usize;
+            assert!(j < nall, "neighbour index {j} beyond the {nall} atoms");
             let del = sub(xi, x[j]);
             let rsq = dot(del, del);
             let pc = &row[typ[j] as usize];

@@ -147,7 +147,11 @@ def tait_deck(dim, newton, density):
 def morris_deck(dim, newton):
     """sph/taitwater/morris; 2 types."""
     styles = ["pair sph/taitwater/morris", "fix sph", "fix sph/stationary"] + COMPUTES
-    return our_deck("morris.lmp", styles, dim=dim, newton=newton)
+    skip = {}
+    if newton == "off":
+        skip["Press"] = ("upstream sph/taitwater/morris tallies only the central part of the pair force "
+                         "with newton off (with newton on LAMMPS sums f.r, viscous part included)")
+    return our_deck("morris.lmp", styles, skip, dim=dim, newton=newton)
 
 
 def idealgas_deck(dim, newton, density):
@@ -656,6 +660,29 @@ class Analytic(ABCase):
                 w = self.compare_thermo(label, on, off, ["pair sph/idealgas"], "dmp newton off vs on",
                                         names=("newton on", "newton off"))
                 log(f"  {label}: thermo {w[0]:.2e} ({w[1]} at {w[2]})")
+
+    def test_morris_press_newton_off_equals_newton_on(self):
+        """Our sph/taitwater/morris deck: thermo (press included) with newton off equals newton
+        on: the virial takes the whole pair force, viscous part included, whichever way LAMMPS
+        computes it. Upstream's differs by ~1e-6 here (central part only with newton off)."""
+        for dim, np in [(2, 1), (3, 2), (2, 4)]:
+            label = f"morris.lmp [dim={dim}] np={np}: dmp newton off vs newton on"
+            with self.subTest(deck=label):
+                on, off = (self.run_deck(morris_deck(dim, n), "dmp", np) for n in ("on", "off"))
+                for n, r in (("on", on), ("off", off)):
+                    self.check_ran(r, f"{label} (newton {n})")
+                w = self.compare_thermo(label, on, off, ["pair sph/taitwater/morris"], "dmp newton off vs on",
+                                        names=("newton on", "newton off"))
+                log(f"  {label}: thermo {w[0]:.2e} ({w[1]} at {w[2]})")
+                # why A/B skips Press with newton off: upstream's differs from the f.r pressure
+                ref_off = self.run_deck(morris_deck(dim, "off"), "ref", np)
+                self.check_ran(ref_off, f"{label} (upstream, newton off)")
+                (h, rows_on), (h2, rows_ref) = (thermo_blocks(r.stdout)[0] for r in (on, ref_off))
+                k = h.index("Press")
+                d = max(abs(a[k] - b[k]) / max(abs(a[k]), 1e-300) for a, b in zip(rows_on, rows_ref))
+                log(f"  {label}: upstream newton off Press against newton on: {d:.2e}")
+                self.assertGreater(d, THERMO_TOL, f"{label}: upstream's newton-off pressure agrees after all: "
+                                   "the A/B test need not skip it")
 
     def test_hybrid_none_pairs_do_not_interact(self):
         """`pair_style hybrid` + `pair_coeff 1 2 none`: no 1-2 interaction at all. For a none

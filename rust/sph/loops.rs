@@ -386,8 +386,9 @@ pub fn morris<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
                 desph[j] += de;
                 drho[j] += imass * dvdr * wfd;
             }
-            // the viscous force is not along Δx; like upstream, only the central part is tallied
-            tally.pair(i, j, fpair, del);
+            // the viscous force is not along Δx: the virial takes the whole force, so that it
+            // is the f·r sum LAMMPS takes with newton on (upstream tallies the central part)
+            tally.pair_xyz(i, j, fij, del);
         }
         f[i] = fsum;
         drho[i] = drho_i;

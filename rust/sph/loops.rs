@@ -141,6 +141,9 @@ pub trait Viscous {
     fn alpha(&self, pc: &PairConst, ai: f64, j: usize) -> f64;
     /// Morris' μ_i + μ_j (2μ with the type pair's μ).
     fn mu_sum(&self, pc: &PairConst, ai: f64, j: usize) -> f64;
+    /// The same for `nall` atoms, with per-atom arrays cut to that length (so that the loop's
+    /// one check of j covers them too).
+    fn fit(&self, nall: usize) -> Self;
 }
 
 /// Every pair uses its `pair_coeff` viscosity (upstream's SPH).
@@ -163,6 +166,10 @@ impl Viscous for Inviscid {
     fn mu_sum(&self, _pc: &PairConst, _ai: f64, _j: usize) -> f64 {
         0.0
     }
+    #[inline(always)]
+    fn fit(&self, _nall: usize) -> Self {
+        Inviscid
+    }
 }
 
 impl Viscous for TypePairViscosity {
@@ -177,6 +184,10 @@ impl Viscous for TypePairViscosity {
     #[inline(always)]
     fn mu_sum(&self, pc: &PairConst, _ai: f64, _j: usize) -> f64 {
         2.0 * pc.param
+    }
+    #[inline(always)]
+    fn fit(&self, _nall: usize) -> Self {
+        TypePairViscosity
     }
 }
 
@@ -213,6 +224,10 @@ impl<const EVERY_PAIR: bool> Viscous for AtomViscosity<'_, EVERY_PAIR> {
         } else {
             2.0 * pc.param
         }
+    }
+    #[inline(always)]
+    fn fit(&self, nall: usize) -> Self {
+        AtomViscosity { a: &self.a[..nall] }
     }
 }
 
@@ -257,6 +272,7 @@ pub fn monaghan<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: 
     let nall = p.x.len();
     let (x, v, rho, typ, state) = (p.x, &p.v[..nall], &p.rho[..nall], &p.typ[..nall], &state[..nall]);
     let (f, drho, desph) = (&mut out.f[..nall], &mut out.drho[..nall], &mut out.desph[..nall]);
+    let visc = &visc.fit(nall);
     for ii in 0..list.len() {
         let i = list.atom(ii);
         let xi = x[i];
@@ -338,6 +354,7 @@ pub fn morris<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
     let nall = p.x.len();
     let (x, v, rho, typ, state) = (p.x, &p.v[..nall], &p.rho[..nall], &p.typ[..nall], &state[..nall]);
     let (f, drho, desph) = (&mut out.f[..nall], &mut out.drho[..nall], &mut out.desph[..nall]);
+    let visc = &visc.fit(nall);
     for ii in 0..list.len() {
         let i = list.atom(ii);
         let xi = x[i];

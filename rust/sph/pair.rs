@@ -525,33 +525,51 @@ impl SphPair {
     /// evaluated is an error naming it; a ghost gets NaN (its owner reports it).
     fn fill_viscosity(&mut self, p: &Particles) -> Result<()> {
         let nall = p.x.len();
+        let nlocal = p.nlocal.min(nall);
         let monaghan = self.kind != PairKind::TaitWaterMorris;
         self.visc_atom.resize(nall, 0.0);
+        let (laws, state, out) = (&self.laws, &self.state[..nall], &mut self.visc_atom[..nall]);
+        let (typ, rho, esph, cv) = (&p.typ[..nall], &p.rho[..nall], &p.esph[..nall], &p.cv[..nall]);
+        // one pass, the validity of each atom folded into a flag (the conditions of
+        // `atom_viscosity` and c ρ > 0 of the Monaghan form); the atom is named below
+        let mut ok = true;
         for k in 0..nall {
-            let Some(Some(law)) = self.laws.get(p.typ[k] as usize) else {
-                self.visc_atom[k] = f64::NAN;
+            let Some(Some(law)) = laws.get(typ[k] as usize) else {
+                out[k] = f64::NAN;
                 continue;
             };
-            let (e, cv) = (p.esph.get(k).copied().unwrap_or(f64::NAN), p.cv.get(k).copied().unwrap_or(f64::NAN));
-            let tag = p.tag.get(k).copied().unwrap_or(-1);
-            let a = match atom_viscosity(law, e, cv) {
-                Ok(mu) if monaghan => mu / (self.state[k][1] * p.rho[k]),
-                Ok(mu) => mu,
-                Err(fault) if k < p.nlocal => return Err(UserError(fault_message(&self.kind.label(), law, tag, e, cv, fault))),
-                Err(_) => f64::NAN,
-            };
-            if k < p.nlocal && !a.is_finite() {
-                return Err(UserError(format!(
-                    "{}: atom {tag} has sound speed c = {:?} and density rho = {:?}: per-atom viscosity in the \
-                     Monaghan form, alpha = (4/h)(mu_i/(c_i rho_i) + mu_j/(c_j rho_j)), needs c rho > 0",
-                    self.kind.label(),
-                    self.state[k][1],
-                    p.rho[k]
-                )));
-            }
-            self.visc_atom[k] = a;
+            let t = esph[k] / cv[k];
+            let mu = law.mu(t);
+            let a = if monaghan { mu / (state[k][1] * rho[k]) } else { mu };
+            let good = cv[k] > 0.0 && cv[k].is_finite() && t > 0.0 && t.is_finite() && mu >= 0.0 && mu.is_finite() && a.is_finite();
+            ok &= good | (k >= nlocal);
+            // a ghost that fails gets NaN: its owner reports it
+            out[k] = if good { a } else { f64::NAN };
         }
-        Ok(())
+        if ok {
+            return Ok(());
+        }
+        for k in 0..nlocal {
+            let Some(Some(law)) = self.laws.get(p.typ[k] as usize) else {
+                continue;
+            };
+            let (e, cv) = (p.esph[k], p.cv[k]);
+            let tag = p.tag.get(k).copied().unwrap_or(-1);
+            match atom_viscosity(law, e, cv) {
+                Err(fault) => return Err(UserError(fault_message(&self.kind.label(), law, tag, e, cv, fault))),
+                Ok(_) if !self.visc_atom[k].is_finite() => {
+                    return Err(UserError(format!(
+                        "{}: atom {tag} has sound speed c = {:?} and density rho = {:?}: per-atom viscosity in the \
+                         Monaghan form, alpha = (4/h)(mu_i/(c_i rho_i) + mu_j/(c_j rho_j)), needs c rho > 0",
+                        self.kind.label(),
+                        self.state[k][1],
+                        p.rho[k]
+                    )))
+                }
+                Ok(_) => {}
+            }
+        }
+        Err(UserError(format!("{}: lammps-dmp internal error: an atom's viscosity failed a check no atom fails", self.kind.label())))
     }
 
     /// Whether any pair of this style uses the atoms' viscosities.

@@ -428,18 +428,23 @@ impl SphPair {
         let nall = p.x.len();
         self.state.resize(nall, [0.0; 2]);
         let (active, state) = (&self.active[..], &mut self.state[..]);
-        let (rho0, b, c0) = (&self.rho0[..], &self.b[..], &self.c0[..]);
+        // per-type tables cut to the types' count, so the test of `active` covers their indexing
+        let nt = active.len();
+        let (rho0, b, c0) = (&self.rho0[..nt], &self.b[..nt], &self.c0[..nt]);
         let ok = match self.kind {
             PairKind::TaitWater | PairKind::TaitWaterMorris => {
-                fill_eos(state, active, p, |k, t| [tait_p_over_rho2(p.rho[k], rho0[t], b[t]), c0[t]])
+                fill_eos(state, active, p, |a, t| [tait_p_over_rho2(a.rho, rho0[t], b[t]), c0[t]])
             }
-            PairKind::IdealGas => fill_eos(state, active, p, |k, t| {
-                let (f, c) = ideal_gas_state(p.rho[k], p.esph[k], p.mass[t]);
-                [f, c]
-            }),
-            PairKind::Lj => fill_eos(state, active, p, |k, _| {
-                let (pr, c) = lennard_jones_state(p.rho[k], p.esph[k] / p.cv[k]);
-                [pr / (p.rho[k] * p.rho[k]), c]
+            PairKind::IdealGas => {
+                let mass = &p.mass[..nt];
+                fill_eos(state, active, p, |a, t| {
+                    let (f, c) = ideal_gas_state(a.rho, a.esph, mass[t]);
+                    [f, c]
+                })
+            }
+            PairKind::Lj => fill_eos(state, active, p, |a, _| {
+                let (pr, c) = lennard_jones_state(a.rho, a.esph / a.cv);
+                [pr / (a.rho * a.rho), c]
             }),
             PairKind::NasgLiquid => return self.fill_nasg_state(p),
             PairKind::RhoSum | PairKind::HeatConduction => {
@@ -732,21 +737,33 @@ impl SphPair {
 /// tell whether every owned atom of the style has ρ > 0 and finite ρ, E and state: a
 /// branch-free check, so the fill stays one pass.
 #[inline(always)]
-fn fill_eos(state: &mut [[f64; 2]], active: &[bool], p: &Particles, eos: impl Fn(usize, usize) -> [f64; 2]) -> bool {
-    let nlocal = p.nlocal.min(state.len());
+fn fill_eos(state: &mut [[f64; 2]], active: &[bool], p: &Particles, eos: impl Fn(AtomState, usize) -> [f64; 2]) -> bool {
+    let n = state.len();
+    let nlocal = p.nlocal.min(n);
+    let (typ, rho) = (&p.typ[..n], &p.rho[..n]);
+    // every SPH atom style has esph; cv only where the atom style has it (else a zero-length slice)
+    let (esph, cv) = (&p.esph[..n], if p.cv.len() >= n { &p.cv[..n] } else { &[][..] });
     let mut ok = true;
-    for (k, sk) in state.iter_mut().enumerate() {
-        let t = p.typ[k] as usize;
+    for k in 0..n {
+        let t = typ[k] as usize;
         let on = active.get(t).copied().unwrap_or(false);
-        let s = if on { eos(k, t) } else { [f64::NAN; 2] };
+        let a = AtomState { rho: rho[k], esph: esph[k], cv: cv.get(k).copied().unwrap_or(f64::NAN) };
+        let s = if on { eos(a, t) } else { [f64::NAN; 2] };
         if k < nlocal {
-            let (rho, e) = (p.rho[k], p.esph.get(k).copied().unwrap_or(0.0));
-            let good = rho > 0.0 && rho.is_finite() && e.is_finite() && s[0].is_finite() && s[1].is_finite();
+            let good = a.rho > 0.0 && a.rho.is_finite() && a.esph.is_finite() && s[0].is_finite() && s[1].is_finite();
             ok &= good | !on;
         }
-        *sk = s;
+        state[k] = s;
     }
     ok
+}
+
+/// What an equation of state reads of one atom.
+#[derive(Clone, Copy)]
+struct AtomState {
+    rho: f64,
+    esph: f64,
+    cv: f64,
 }
 
 #[cfg(test)]

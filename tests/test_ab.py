@@ -147,11 +147,16 @@ def tait_deck(dim, newton, density):
 def morris_deck(dim, newton):
     """sph/taitwater/morris; 2 types."""
     styles = ["pair sph/taitwater/morris", "fix sph", "fix sph/stationary"] + COMPUTES
-    skip = {}
-    if newton == "off":
-        skip["Press"] = ("upstream sph/taitwater/morris tallies only the central part of the pair force "
-                         "with newton off (with newton on LAMMPS sums f.r, viscous part included)")
-    return our_deck("morris.lmp", styles, skip, dim=dim, newton=newton)
+    return our_deck("morris.lmp", styles, morris_skip(newton), dim=dim, newton=newton)
+
+
+def morris_skip(newton):
+    """Thermo columns not to compare in a deck with sph/taitwater/morris (see
+    test_morris_press_newton_off_equals_newton_on)."""
+    if newton != "off":
+        return {}
+    return {"Press": "upstream sph/taitwater/morris tallies only the central part of the pair force "
+                     "with newton off (with newton on LAMMPS sums f.r, viscous part included)"}
 
 
 def idealgas_deck(dim, newton, density):
@@ -183,7 +188,7 @@ def alias_deck(dim, newton):
     styles = ["atom_style meso", "fix meso", "fix meso/stationary", "compute meso/rho/atom",
               "compute meso/e/atom", "compute meso/t/atom", "pair sph/rhosum",
               "pair sph/taitwater/morris", "pair sph/heatconduction", "pair hybrid/overlay"]
-    return our_deck("alias.lmp", styles, dim=dim, newton=newton)
+    return our_deck("alias.lmp", styles, morris_skip(newton), dim=dim, newton=newton)
 
 
 UPSTREAM_OUTPUT = re.compile(r"^\s*(dump|dump_modify|undump)\b.*$", re.M)

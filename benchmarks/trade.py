@@ -1,18 +1,35 @@
 #!/usr/bin/python3
-"""The speed/accuracy trade of the Rayleigh cavity collapse (examples/nasg_cavity): error of
-the SPH collapse against the analytic one, and what it cost, over resolution (particles per
-R0), time-step factor (dt = cfl h/c) and kernel (Lucy, Wendland C2).
+"""The speed/accuracy trade of SPH, measured: error against cost over the knobs a user turns.
 
-Each point runs examples/nasg_cavity/collapse.py (2 ranks by default) and reads its summary
-(collapse.json: collapse time SPH/analytic, largest deviation of R(t) down to 0.4 R0) and the
-LAMMPS log (loop time, steps, atoms); CPU time is that of the whole run (all ranks, from
-getrusage of the children). Writes target/bench/trade.md, trade.json and trade.png.
+  --case cavity       Rayleigh collapse of a cylindrical cavity (examples/nasg_cavity/collapse.py):
+                      error of the collapse time and of R(t) against the analytic collapse, over
+                      resolution (--nr, particles per R0), time-step factor (--cfl, dt = cfl h/c)
+                      and kernel (--kernel lucy wendland).
+  --case channel      heated channel with Arrhenius viscosity (examples/heated_channel/channel.py,
+                      whose comparison with the analytic base flow is reused): error of the
+                      velocity profile over resolution (--ny, spacings across), diffusion
+                      time-step factor (--fdiff, dt = fdiff h^2/nu) and kernel, at one viscosity
+                      ratio (--m, default 2).
+  --case hydrostatic  density by summation (pair_style sph/rhosum every N steps, --rhosum N ...;
+                      0 here means continuity only, no sph/rhosum) in a closed box of water under
+                      gravity (benchmarks/hydrostatic.lmp): the settled pressure profile against
+                      the hydrostatic one and the residual kinetic energy, over --n (particles
+                      across) and kernel.
+  --plot              no runs: the plot of every case whose results exist (one panel per case).
 
-    benchmarks/trade.py                       # nr 6 8 12, cfl 0.025 0.05, lucy and wendland
-    benchmarks/trade.py --nr 6 8 --cfl 0.025 --kernel lucy
+Cost is measured as particle-steps (from the LAMMPS log), CPU time of the whole run (all ranks,
+getrusage of the children) and wall time. Runs go one at a time, on --np ranks (default 1).
+A point whose result exists under the work directory is reused with --reuse (so a grid can be
+filled point by point). Writes target/bench/trade_<case>.md and .json; every run also redraws
+target/bench/trade.png from all cases' results (--png elsewhere, e.g. doc/figures/trade.png).
+
+    benchmarks/trade.py --case cavity --nr 6 8 10 --cfl 0.025 0.05
+    benchmarks/trade.py --case channel --ny 20 40 --fdiff 0.03 0.015
+    benchmarks/trade.py --case hydrostatic --n 20 40 --rhosum 0 1 5 20
 """
 import argparse
 import json
+import math
 import os
 import re
 import resource
@@ -23,108 +40,393 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 COLLAPSE = os.path.join(ROOT, "examples", "nasg_cavity", "collapse.py")
+CHANNEL_DIR = os.path.join(ROOT, "examples", "heated_channel")
+HYDRO_DECK = os.path.join(HERE, "hydrostatic.lmp")
+LMP = os.path.join(ROOT, "bin", "lmp-dmp")
 LOOP = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
-
-
-def run_point(nr, cfl, kernel, np, out):
-    d = os.path.join(out, f"nr{nr}_cfl{cfl}_{kernel}")
-    os.makedirs(d, exist_ok=True)
-    cmd = [sys.executable, COLLAPSE, "--nr", str(nr), "--np", str(np), "--out", d,
-           "--var", "cfl", str(cfl), "--var", "kernel", kernel]
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    t0 = time.time()
-    p = subprocess.run(cmd, capture_output=True, text=True, stdin=subprocess.DEVNULL)
-    wall = time.time() - t0
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    res = {"nr": nr, "cfl": cfl, "kernel": kernel, "np": np, "wall": wall, "cpu": cpu, "ok": p.returncode == 0}
-    if p.returncode != 0:
-        res["error"] = (p.stdout + p.stderr)[-800:]
-        return res
-    with open(os.path.join(d, "collapse.json")) as fh:
-        s = json.load(fh)
-    with open(os.path.join(d, "log.lammps")) as fh:
-        loops = LOOP.findall(fh.read())
-    res["steps"] = sum(int(l[2]) for l in loops)
-    res["atoms"] = int(loops[-1][3])
-    res["particle_steps"] = sum(int(l[2]) * int(l[3]) for l in loops)
-    res["t_c_ratio"] = s.get("t_c_sph")
-    res["max_dev"] = s.get("max_dev")
-    return res
+MPIENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
+          "OMPI_MCA_rmaps_base_oversubscribe": "1"}
+CASES = ("cavity", "channel", "hydrostatic")
 
 
 def fmt(x, f):
     return "–" if x is None else format(x, f)
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--nr", type=int, nargs="+", default=[6, 8, 12])
-    ap.add_argument("--cfl", type=float, nargs="+", default=[0.025, 0.05])
-    ap.add_argument("--kernel", nargs="+", default=["lucy", "wendland"])
-    ap.add_argument("--np", type=int, default=2)
-    ap.add_argument("--out", default=os.path.join(ROOT, "target", "bench"))
-    args = ap.parse_args()
-    out = os.path.abspath(args.out)
-    work = os.path.join(out, "trade")
-    os.makedirs(work, exist_ok=True)
+def cost_of(log):
+    """Steps, atoms (of the last run) and particle-steps summed over the runs of a LAMMPS log."""
+    with open(log) as fh:
+        loops = LOOP.findall(fh.read())
+    return dict(steps=sum(int(l[2]) for l in loops), atoms=int(loops[-1][3]),
+                particle_steps=sum(int(l[2]) * int(l[3]) for l in loops))
+
+
+class Meter:
+    """CPU time (user + system of the waited-for children: every rank of an mpirun) and wall
+    time of what runs inside the with-block."""
+
+    def __enter__(self):
+        self.r0, self.t0 = resource.getrusage(resource.RUSAGE_CHILDREN), time.time()
+        return self
+
+    def __exit__(self, *exc):
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        self.wall = time.time() - self.t0
+        self.cpu = (r1.ru_utime - self.r0.ru_utime) + (r1.ru_stime - self.r0.ru_stime)
+        self.load = os.getloadavg()[1]  # the machine's load (5-min average) when the run ends
+        return False
+
+
+def cached(d, reuse):
+    path = os.path.join(d, "point.json")
+    if reuse and os.path.exists(path):
+        with open(path) as fh:
+            r = json.load(fh)
+        if r.get("ok"):
+            r["reused"] = True
+            return r
+    return None
+
+
+def store(d, r):
+    with open(os.path.join(d, "point.json"), "w") as fh:
+        json.dump(r, fh, indent=1)
+    return r
+
+
+# ---------------------------------------------------------------- cavity collapse
+
+def cavity_point(args, work, nr, cfl, kernel):
+    d = os.path.join(work, f"nr{nr}_cfl{cfl}_{kernel}" + (f"_t{args.tend}" if args.tend else ""))
+    os.makedirs(d, exist_ok=True)
+    r = cached(d, args.reuse)
+    if r:
+        return r
+    cmd = [sys.executable, COLLAPSE, "--nr", str(nr), "--np", str(args.np), "--out", d,
+           "--var", "cfl", str(cfl), "--var", "kernel", kernel]
+    if args.tend:
+        cmd += ["--var", "tend", str(args.tend)]
+    with Meter() as m:
+        p = subprocess.run(cmd, capture_output=True, text=True, stdin=subprocess.DEVNULL)
+    res = {"nr": nr, "cfl": cfl, "kernel": kernel, "np": args.np, "wall": m.wall, "cpu": m.cpu,
+           "load": m.load, "ok": p.returncode == 0}
+    if p.returncode != 0:
+        res["error"] = (p.stdout + p.stderr)[-800:]
+        return res
+    with open(os.path.join(d, "collapse.json")) as fh:
+        s = json.load(fh)
+    res.update(cost_of(os.path.join(d, "log.lammps")))
+    res["t_c_ratio"] = s.get("t_c_sph")
+    res["max_dev"] = s.get("max_dev")
+    res["error"] = None if res["t_c_ratio"] is None else abs(res["t_c_ratio"] - 1.0)
+    res["label"] = f"R0/{nr}"
+    return store(d, res)
+
+
+def cavity(args, work):
     rows = []
     for kernel in args.kernel:
         for nr in args.nr:
             for cfl in args.cfl:
-                r = run_point(nr, cfl, kernel, args.np, work)
+                r = cavity_point(args, work, nr, cfl, kernel)
                 rows.append(r)
                 print(f"{kernel:9s} nr={nr:3d} cfl={cfl:<6} " + (
                     f"t_c ratio {fmt(r.get('t_c_ratio'), '.4f')}  max dev {fmt(r.get('max_dev'), '.4f')}  "
                     f"wall {r['wall']:.0f} s  cpu {r['cpu']:.0f} s  {r['particle_steps']:.3g} particle-steps"
                     if r["ok"] else f"FAILED: {r['error'][-300:]}"), flush=True)
-    with open(os.path.join(out, "trade.json"), "w") as fh:
-        json.dump(rows, fh, indent=1)
     L = ["# Speed/accuracy trade: Rayleigh collapse of a cylindrical cavity (examples/nasg_cavity)\n",
-         f"`benchmarks/trade.py {' '.join(sys.argv[1:])}`, {args.np} ranks; error of the SPH collapse time "
+         f"`benchmarks/trade.py {' '.join(sys.argv[1:])}`, {args.np} rank(s); error of the SPH collapse time "
          "(to 0.4 R0, plus the analytic last stage) against the analytic one, largest deviation of R(t) "
-         "for R >= 0.4 R0; CPU time of all ranks.\n",
+         "for R >= 0.4 R0; CPU time of all ranks; load: the machine's 5-min load average at the end of the run.\n",
          "| kernel | particles per R0 | dt / (h/c) | particles | steps | particle-steps | wall (s) | CPU (s) "
-         "| collapse time SPH/analytic | |error| | largest deviation of R(t) |",
+         "| collapse time SPH/analytic | largest deviation of R(t) | load |",
          "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
     for r in rows:
         if not r["ok"]:
             L.append(f"| {r['kernel']} | {r['nr']} | {r['cfl']} | – | – | – | {r['wall']:.0f} | {r['cpu']:.0f} | failed | – | – |")
             continue
-        err = abs(r["t_c_ratio"] - 1) if r["t_c_ratio"] is not None else None
         L.append(f"| {r['kernel']} | {r['nr']} | {r['cfl']} | {r['atoms']} | {r['steps']} | {r['particle_steps']:.3g} "
-                 f"| {r['wall']:.0f} | {r['cpu']:.0f} | {fmt(r['t_c_ratio'], '.4f')} | {fmt(err, '.4f')} "
-                 f"| {fmt(r['max_dev'] * 100 if r['max_dev'] is not None else None, '.1f')} % |")
-    with open(os.path.join(out, "trade.md"), "w") as fh:
-        fh.write("\n".join(L) + "\n")
+                 f"| {r['wall']:.0f} | {r['cpu']:.0f} | {fmt(r['t_c_ratio'], '.4f')} "
+                 f"| {fmt(r['max_dev'] * 100 if r['max_dev'] is not None else None, '.1f')} % | {fmt(r.get('load'), '.1f')} |")
+    return rows, L
+
+
+# ---------------------------------------------------------------- heated channel
+
+def channel(args, work):
+    sys.path.insert(0, CHANNEL_DIR)
+    import channel as ch  # the example's own run and comparison with the analytic base flow
+    os.environ.update(MPIENV)
+    rows = []
+    for kernel in args.kernel:
+        for ny in args.ny:
+            for fd in args.fdiff:
+                tag = f"_f{fd}_{kernel}"
+                d = os.path.join(work, f"ny{ny}_m{args.m:g}{tag}")
+                os.makedirs(d, exist_ok=True)
+                r = cached(d, args.reuse)
+                if not r:
+                    with Meter() as m:
+                        res = ch.run_case(args, ny, args.m, work, extra={"fdiff": fd, "kernel": kernel}, tag=tag)
+                    r = {k: v for k, v in res.items() if k != "profile"}
+                    r.update(kernel=kernel, fdiff=fd, np=args.np, wall=m.wall, cpu=m.cpu, load=m.load, ok=True,
+                             label=f"{ny} across")
+                    r.update(cost_of(os.path.join(d, "log.lammps")))
+                    r["error"] = r["error_U"]
+                    store(d, r)
+                rows.append(r)
+                print(f"{kernel:9s} ny={ny:3d} fdiff={fd:<6} err U {r['error_U']:.4f} rms {r['error_U_rms']:.4f} "
+                      f"err T {r['error_T']:.4f} unsteady {r['unsteady']:.1e}  wall {r['wall']:.0f} s  "
+                      f"cpu {r['cpu']:.0f} s  {r['particle_steps']:.3g} particle-steps", flush=True)
+    L = ["# Speed/accuracy trade: heated channel with Arrhenius viscosity (examples/heated_channel)\n",
+         f"`benchmarks/trade.py {' '.join(sys.argv[1:])}`, {args.np} rank(s); m = mu(Tc)/mu(Th) = {args.m:g}; "
+         "error = max over rows |U_sph - U|/U_max against the analytic base flow (channel.py); CPU time of all ranks; "
+         "load: the machine's 5-min load average at the end of the run.\n",
+         "| kernel | spacings across | dt / (h²/ν) | particles | steps | particle-steps | wall (s) | CPU (s) "
+         "| error of U (max) | error of U (rms) | error of T | unsteady | load |",
+         "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    for r in rows:
+        L.append(f"| {r['kernel']} | {r['ny']} | {r['fdiff']} | {r['atoms']} | {r['steps']} | {r['particle_steps']:.3g} "
+                 f"| {r['wall']:.0f} | {r['cpu']:.1f} | {r['error_U']:.4f} | {r['error_U_rms']:.4f} "
+                 f"| {r['error_T']:.4f} | {r['unsteady']:.1e} | {fmt(r.get('load'), '.1f')} |")
+    return rows, L
+
+
+# ---------------------------------------------------------------- hydrostatic box, sph/rhosum
+
+def tait_hydrostatic(y, rho0, c0, g, p_mean):
+    """Pressure at heights y of a Tait liquid at rest under gravity g, dp/dy = -rho(p) g with
+    p = B((rho/rho0)^7 - 1), B = rho0 c0^2/7, the constant such that its mean over y is p_mean
+    (a closed box: the total mass, not a free surface, sets the level). Midpoint-rule ODE on a
+    fine grid."""
+    import numpy as np
+    B = rho0 * c0 * c0 / 7.0
+    ys = np.linspace(min(y), max(y), 4001)
+    def rho(p):
+        return rho0 * (p / B + 1.0) ** (1.0 / 7.0)
+    def solve(p0):
+        p = np.empty_like(ys)
+        p[0] = p0
+        for k in range(1, len(ys)):
+            dy = ys[k] - ys[k - 1]
+            pm = p[k - 1] - 0.5 * dy * rho(p[k - 1]) * g
+            p[k] = p[k - 1] - dy * rho(pm) * g
+        return np.interp(y, ys, p)
+    lo, hi = p_mean - 10 * rho0 * g * (ys[-1] - ys[0]) - 0.5 * B, p_mean + 10 * rho0 * g * (ys[-1] - ys[0])
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        if solve(mid).mean() > p_mean:
+            hi = mid
+        else:
+            lo = mid
+    return solve(0.5 * (lo + hi))
+
+
+def read_dump(path):
+    """Snapshots of a custom dump: list of (step, {column: array})."""
+    import numpy as np
+    snaps = []
+    with open(path) as fh:
+        lines = fh.read().splitlines()
+    i = 0
+    while i < len(lines):
+        if lines[i].startswith("ITEM: TIMESTEP"):
+            step, n = int(lines[i + 1]), int(lines[i + 3])
+            cols = lines[i + 8].split()[2:]
+            data = np.array([[float(v) for v in l.split()] for l in lines[i + 9:i + 9 + n]]).reshape(n, len(cols))
+            snaps.append((step, {c: data[:, k] for k, c in enumerate(cols)}))
+            i += 9 + n
+        else:
+            i += 1
+    return snaps
+
+
+def hydro_analyse(d):
+    """Settled pressure profile (row means over the last tenth of the run's snapshots) against
+    the hydrostatic one, in the rows more than h from the floor and the lid."""
+    import numpy as np
+    with open(os.path.join(d, "log.lammps")) as fh:
+        text = fh.read()
+    w = re.search(r"^hydrostatic: (.*)$", text, re.M).group(1).split()
+    P = {w[k]: float(w[k + 1]) for k in range(0, len(w) - 1, 2)}
+    rho0, c0, g, H, dx, h, rhoi = (P[k] for k in ("rho0", "c0", "g", "H", "dx", "h", "rhoinit"))
+    B = rho0 * c0 * c0 / 7.0
+    snaps = read_dump(os.path.join(d, "column.dump"))
+    last = snaps[int(0.9 * (len(snaps) - 1)):]
+    n = int(round(H / dx))
+    prof = []
+    for _, s in last:
+        k = np.clip(np.floor(s["y"] / dx).astype(int), 0, n - 1)
+        p = B * ((s["c_rho"] / rho0) ** 7 - 1.0)
+        prof.append([p[k == r].mean() for r in range(n)])
+    y = (np.arange(n) + 0.5) * dx
+    p_sph = np.mean(prof, axis=0)
+    inner = (y > h) & (y < H - h)
+    p_an = tait_hydrostatic(y[inner], rho0, c0, g, p_sph[inner].mean())
+    scale = rho0 * g * H
+    err = np.abs(p_sph[inner] - p_an)
+    slope = np.polyfit(y[inner], p_sph[inner], 1)[0]
+    # kinetic energy at the end and its mean over the last tenth, per unit of the potential
+    # energy scale M g H of the liquid
+    head, rows = None, []
+    for line in text.splitlines():
+        ws = line.split()
+        if ws[:2] == ["Step", "Time"]:
+            head, rows = ws, []
+        elif head and len(ws) == len(head) and re.match(r"^\d+$", ws[0]):
+            rows.append([float(x) for x in ws])
+    ke = [r[head.index("KinEng")] for r in rows]
+    mass = P["mass"] * P["nfluid"]
+    tail = ke[int(0.9 * (len(ke) - 1)):]
+    return dict(error_p=float(err.max() / scale), error_p_rms=float(np.sqrt(np.mean(err ** 2)) / scale),
+                slope_ratio=float(slope / (-rhoi * g)), ke_end=float(tail[-1] / (mass * g * H)),
+                ke_tail=float(np.mean(tail) / (mass * g * H)), ke_max=float(max(ke) / (mass * g * H)),
+                profile={"y_over_H": (y / H).tolist(), "p_over_rhogH": (p_sph / scale).tolist()})
+
+
+def hydro_point(args, work, n, every, kernel):
+    tend = args.tend or 2.0
+    d = os.path.join(work, f"n{n}_rhosum{every}_{kernel}" + (f"_t{tend}" if tend != 2.0 else ""))
+    os.makedirs(d, exist_ok=True)
+    r = cached(d, args.reuse)
+    if r:
+        return r
+    cmd = [LMP, "-in", HYDRO_DECK, "-log", "log.lammps", "-screen", "none",
+           "-var", "n", str(n), "-var", "rhosum", str(every), "-var", "kernel", kernel,
+           "-var", "tend", str(tend)]
+    if args.np > 1:
+        cmd = ["mpirun", "-np", str(args.np)] + cmd
+    with Meter() as m:
+        p = subprocess.run(cmd, cwd=d, capture_output=True, text=True, stdin=subprocess.DEVNULL,
+                           env={**os.environ, **MPIENV})
+    res = {"n": n, "rhosum": every, "kernel": kernel, "np": args.np, "wall": m.wall, "cpu": m.cpu,
+           "load": m.load, "ok": p.returncode == 0, "label": "continuity" if every == 0 else f"every {every}"}
+    if p.returncode != 0:
+        res["error"] = (p.stdout + p.stderr)[-800:]
+        return res
+    res.update(cost_of(os.path.join(d, "log.lammps")))
+    res.update(hydro_analyse(d))
+    res["error"] = res["error_p"]
+    return store(d, res)
+
+
+def hydrostatic(args, work):
+    rows = []
+    for kernel in args.kernel:
+        for n in args.n:
+            for every in args.rhosum:
+                r = hydro_point(args, work, n, every, kernel)
+                rows.append(r)
+                print(f"{kernel:9s} n={n:3d} {r['label']:11s} " + (
+                    f"err p {r['error_p']:.4f} rms {r['error_p_rms']:.4f} slope {r['slope_ratio']:.4f} "
+                    f"KE end {r['ke_end']:.2e}  wall {r['wall']:.0f} s  cpu {r['cpu']:.1f} s  "
+                    f"{r['particle_steps']:.3g} particle-steps" if r["ok"] else f"FAILED: {r['error'][-300:]}"),
+                    flush=True)
+    L = ["# Density by summation (sph/rhosum every N steps) against continuity only: water at rest in a closed box "
+         "(benchmarks/hydrostatic.lmp)\n",
+         f"`benchmarks/trade.py {' '.join(sys.argv[1:])}`, {args.np} rank(s); pressure (from the density by Tait's "
+         "equation) averaged per row over the last tenth of the run, against the hydrostatic profile of the same mean, "
+         "in the rows more than h from floor and lid, in units of rho0 g H; slope of the fitted profile over "
+         "-rho g; kinetic energy per M g H; CPU time of all ranks; load: the machine's 5-min load average at "
+         "the end of the run.\n",
+         "| kernel | particles across | density | particles | steps | particle-steps | wall (s) | CPU (s) "
+         "| error of p (max) | error of p (rms) | slope / (−ρg) | kinetic energy at the end | load |",
+         "| --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    for r in rows:
+        if not r["ok"]:
+            L.append(f"| {r['kernel']} | {r['n']} | {r['label']} | – | – | – | {r['wall']:.0f} | {r['cpu']:.1f} | failed | – | – | – | – |")
+            continue
+        L.append(f"| {r['kernel']} | {r['n']} | {r['label']} | {r['atoms']} | {r['steps']} | {r['particle_steps']:.3g} "
+                 f"| {r['wall']:.0f} | {r['cpu']:.1f} | {r['error_p']:.4f} | {r['error_p_rms']:.4f} "
+                 f"| {r['slope_ratio']:.4f} | {r['ke_end']:.1e} | {fmt(r.get('load'), '.1f')} |")
+    return rows, L
+
+
+# ---------------------------------------------------------------- plot
+
+def plot(out, png):
     try:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
         print("matplotlib missing: no plot")
-        return
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
-    for ax, key, label in ((axes[0], "t_c_ratio", "|collapse time SPH/analytic − 1|"),
-                           (axes[1], "max_dev", "largest deviation of R(t), R ≥ 0.4 R0")):
-        for kernel, marker in zip(args.kernel, "os^"):
-            for cfl, ls in zip(args.cfl, ("-", "--", ":")):
-                pts = [r for r in rows if r["ok"] and r["kernel"] == kernel and r["cfl"] == cfl and r.get(key) is not None]
-                if not pts:
-                    continue
-                ys = [abs(r[key] - 1) if key == "t_c_ratio" else r[key] for r in pts]
-                ax.loglog([r["cpu"] for r in pts], ys, marker=marker, ls=ls, label=f"{kernel}, dt = {cfl} h/c")
-                for r, y in zip(pts, ys):
-                    ax.annotate(f"R0/{r['nr']}", (r["cpu"], y), fontsize=7, xytext=(3, 3), textcoords="offset points")
-        ax.set_xlabel("CPU time of the run (s, 2 ranks)")
-        ax.set_ylabel(label)
+        return None
+    have = []
+    for case in CASES:
+        path = os.path.join(out, f"trade_{case}.json")
+        if os.path.exists(path):
+            with open(path) as fh:
+                have.append((case, [r for r in json.load(fh) if r.get("ok")]))
+    if not have:
+        return None
+    fig, axes = plt.subplots(1, len(have), figsize=(4.6 * len(have), 4.2), squeeze=False)
+    titles = {"cavity": ("cavity collapse", "largest deviation of R(t) from Rayleigh's", "max_dev", "cfl", "dt = {} h/c"),
+              "channel": ("heated channel, m = 2", "max |U − U_analytic| / U_max", "error", "fdiff", "dt = {} h²/ν"),
+              "hydrostatic": ("water at rest: sph/rhosum", "max |p − p_hydrostatic| / ρ₀gH", "error", "n", "{} across")}
+    for ax, (case, rows) in zip(axes[0], have):
+        title, ylabel, key, knob, fmt_knob = titles[case]
+        rows = [r for r in rows if r.get(key) is not None]
+        groups = {}
+        for r in rows:
+            groups.setdefault((r["kernel"], r[knob]), []).append(r)
+        for k, ((kernel, val), pts) in enumerate(sorted(groups.items(), key=lambda kv: (kv[0][0], kv[0][1]))):
+            pts.sort(key=lambda r: r["cpu"])
+            marker = "o" if kernel == "lucy" else "s"
+            ls = "-" if kernel == "lucy" else "--"
+            ax.loglog([r["cpu"] for r in pts], [r[key] for r in pts], marker=marker, ls=ls, ms=5,
+                      label=f"{kernel}, {fmt_knob.format(val)}")
+            for r in pts:
+                ax.annotate(r["label"], (r["cpu"], r[key]), fontsize=6.5, xytext=(3, 3), textcoords="offset points")
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel("CPU time of the run (s, 1 rank)")
+        ax.set_ylabel(ylabel, fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(fontsize=8)
-    fig.suptitle("Rayleigh cavity collapse: error against cost")
+        ax.legend(fontsize=7)
+    fig.suptitle("SPH error against cost (lammps-dmp, benchmarks/trade.py)", fontsize=11)
     fig.tight_layout()
-    png = os.path.join(out, "trade.png")
-    fig.savefig(png, dpi=110)
-    print(f"report: {os.path.join(out, 'trade.md')}, plot: {png}")
+    fig.savefig(png, dpi=80)
+    return png
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--case", choices=CASES, default="cavity")
+    ap.add_argument("--plot", action="store_true", help="no runs: redraw the plot from the stored results")
+    ap.add_argument("--kernel", nargs="+", default=["lucy", "wendland"])
+    ap.add_argument("--nr", type=int, nargs="+", default=[6, 8, 10], help="cavity: particles per R0")
+    ap.add_argument("--cfl", type=float, nargs="+", default=[0.025, 0.05], help="cavity: dt / (h/c)")
+    ap.add_argument("--ny", type=int, nargs="+", default=[20, 40], help="channel: spacings across (even)")
+    ap.add_argument("--fdiff", type=float, nargs="+", default=[0.03, 0.015], help="channel: dt / (h^2/nu)")
+    ap.add_argument("--m", type=float, default=2.0, help="channel: viscosity ratio mu(Tc)/mu(Th)")
+    ap.add_argument("--n", type=int, nargs="+", default=[20, 40], help="hydrostatic: particles across")
+    ap.add_argument("--rhosum", type=int, nargs="+", default=[0, 1, 5, 20],
+                    help="hydrostatic: sph/rhosum every N steps (0: continuity only)")
+    ap.add_argument("--tend", type=float, help="run length: cavity in t_c (default 1.05), hydrostatic in s "
+                    "(default 2); short runs are for checking the script")
+    ap.add_argument("--np", type=int, default=1)
+    ap.add_argument("--reuse", action="store_true", help="read points already run instead of running them")
+    ap.add_argument("--out", default=os.path.join(ROOT, "target", "bench"))
+    ap.add_argument("--png", help="plot file (default OUT/trade.png)")
+    args = ap.parse_args()
+    out = os.path.abspath(args.out)
+    os.makedirs(out, exist_ok=True)
+    png = os.path.abspath(args.png) if args.png else os.path.join(out, "trade.png")
+    if not args.plot:
+        work = os.path.join(out, "trade", args.case)
+        os.makedirs(work, exist_ok=True)
+        rows, L = {"cavity": cavity, "channel": channel, "hydrostatic": hydrostatic}[args.case](args, work)
+        with open(os.path.join(out, f"trade_{args.case}.json"), "w") as fh:
+            json.dump(rows, fh, indent=1)
+        with open(os.path.join(out, f"trade_{args.case}.md"), "w") as fh:
+            fh.write("\n".join(L) + "\n")
+        print(f"report: {os.path.join(out, f'trade_{args.case}.md')}")
+        if not all(r["ok"] for r in rows):
+            plot(out, png)
+            sys.exit("trade.py: some points failed (see the report)")
+    p = plot(out, png)
+    if p:
+        print(f"plot: {p}")
 
 
 if __name__ == "__main__":

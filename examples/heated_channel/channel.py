@@ -86,13 +86,15 @@ def rows(snap, ny, L):
     return out
 
 
-def run_case(args, ny, m, out):
-    work = os.path.join(out, f"ny{ny}_m{m:g}")
+def run_case(args, ny, m, out, extra=None, tag=""):
+    """Run the deck at ny spacings across and viscosity ratio m (extra: further deck variables,
+    e.g. fdiff or kernel; tag: appended to the work directory's name) and compare."""
+    work = os.path.join(out, f"ny{ny}_m{m:g}{tag}")
     os.makedirs(work, exist_ok=True)
-    p = {"ny": ny, "m": m, **DEFAULTS}
+    p = {"ny": ny, "m": m, **DEFAULTS, **(extra or {})}
     cmd = ["mpirun", "-np", str(args.np), os.path.join(ROOT, "bin", "lmp-dmp"), "-in", DECK, "-log", "log.lammps"]
     for k, v in p.items():
-        cmd += ["-var", k, repr(v)]
+        cmd += ["-var", k, v if isinstance(v, str) else repr(v)]
     r = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit(f"channel.py: ny={ny} m={m}: LAMMPS failed (see {work}/log.lammps)\n" + r.stdout[-2000:] + r.stderr[-2000:])

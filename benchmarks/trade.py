@@ -166,18 +166,27 @@ def channel(args, work):
                 os.makedirs(d, exist_ok=True)
                 r = cached(d, args.reuse)
                 if not r:
+                    failed = None
                     with Meter() as m:
-                        res = ch.run_case(args, ny, args.m, work, extra={"fdiff": fd, "kernel": kernel}, tag=tag)
-                    r = {k: v for k, v in res.items() if k != "profile"}
-                    r.update(kernel=kernel, fdiff=fd, np=args.np, wall=m.wall, cpu=m.cpu, load=m.load, ok=True,
-                             label=f"{ny} across")
+                        try:
+                            res = ch.run_case(args, ny, args.m, work, extra={"fdiff": fd, "kernel": kernel}, tag=tag)
+                        except SystemExit as e:  # channel.py's report of a failed LAMMPS run
+                            failed = str(e)
+                    r = dict(ny=ny, m=args.m, kernel=kernel, fdiff=fd, np=args.np, wall=m.wall, cpu=m.cpu,
+                             load=m.load, ok=failed is None, label=f"{ny} across")
+                    if failed:
+                        r["error"] = failed[-800:]
+                        rows.append(r)
+                        print(f"{kernel:9s} ny={ny:3d} fdiff={fd:<6} FAILED: {failed[-300:]}", flush=True)
+                        continue
+                    r.update({k: v for k, v in res.items() if k != "profile"})
                     r.update(cost_of(os.path.join(d, "log.lammps")))
                     r["error"] = r["error_U"]
                     store(d, r)
                 rows.append(r)
                 print(f"{kernel:9s} ny={ny:3d} fdiff={fd:<6} err U {r['error_U']:.4f} rms {r['error_U_rms']:.4f} "
-                      f"err T {r['error_T']:.4f} unsteady {r['unsteady']:.1e}  wall {r['wall']:.0f} s  "
-                      f"cpu {r['cpu']:.0f} s  {r['particle_steps']:.3g} particle-steps", flush=True)
+                      f"err T {r['error_T']:.4f} unsteady {r['unsteady']:.1e}  wall {r['wall']:.1f} s  "
+                      f"cpu {r['cpu']:.1f} s  {r['particle_steps']:.3g} particle-steps", flush=True)
     L = ["# Speed/accuracy trade: heated channel with Arrhenius viscosity (examples/heated_channel)\n",
          f"`benchmarks/trade.py {' '.join(sys.argv[1:])}`, {args.np} rank(s); m = mu(Tc)/mu(Th) = {args.m:g}; "
          "error = max over rows |U_sph - U|/U_max against the analytic base flow (channel.py); CPU time of all ranks; "
@@ -186,6 +195,10 @@ def channel(args, work):
          "| error of U (max) | error of U (rms) | error of T | unsteady | load |",
          "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
     for r in rows:
+        if not r["ok"]:
+            L.append(f"| {r['kernel']} | {r['ny']} | {r['fdiff']} | – | – | – | {r['wall']:.0f} | {r['cpu']:.1f} "
+                     f"| failed | – | – | – | {fmt(r.get('load'), '.1f')} |")
+            continue
         L.append(f"| {r['kernel']} | {r['ny']} | {r['fdiff']} | {r['atoms']} | {r['steps']} | {r['particle_steps']:.3g} "
                  f"| {r['wall']:.0f} | {r['cpu']:.1f} | {r['error_U']:.4f} | {r['error_U_rms']:.4f} "
                  f"| {r['error_T']:.4f} | {r['unsteady']:.1e} | {fmt(r.get('load'), '.1f')} |")
@@ -361,29 +374,38 @@ def plot(out, png):
     if not have:
         return None
     fig, axes = plt.subplots(1, len(have), figsize=(4.6 * len(have), 4.2), squeeze=False)
-    titles = {"cavity": ("cavity collapse", "largest deviation of R(t) from Rayleigh's", "max_dev", "cfl", "dt = {} h/c"),
-              "channel": ("heated channel, m = 2", "max |U − U_analytic| / U_max", "error", "fdiff", "dt = {} h²/ν"),
-              "hydrostatic": ("water at rest: sph/rhosum", "max |p − p_hydrostatic| / ρ₀gH", "error", "n", "{} across")}
+    # per case: title, y label, error key, the knob drawn as one line per value (with the kernel),
+    # its legend text, and the resolution written next to each point
+    titles = {
+        "cavity": ("cavity collapse", "largest deviation of R(t) from Rayleigh's, R ≥ 0.4 R0", "max_dev",
+                   "cfl", "dt = {} h/c", lambda r: f"R0/{r['nr']}"),
+        "channel": (f"heated channel, m = 2", "max |U − U_analytic| / U_max", "error_U",
+                    "fdiff", "dt = {} h²/ν", lambda r: str(r["ny"])),
+        "hydrostatic": ("water at rest: density treatment", "rms |p − p_hydrostatic| / ρ₀gH", "error_p_rms",
+                        "rhosum", "{}", lambda r: str(r["n"]))}
     for ax, (case, rows) in zip(axes[0], have):
-        title, ylabel, key, knob, fmt_knob = titles[case]
+        title, ylabel, key, knob, fmt_knob, res = titles[case]
         rows = [r for r in rows if r.get(key) is not None]
         groups = {}
         for r in rows:
             groups.setdefault((r["kernel"], r[knob]), []).append(r)
-        for k, ((kernel, val), pts) in enumerate(sorted(groups.items(), key=lambda kv: (kv[0][0], kv[0][1]))):
+        values = sorted({v for _, v in groups})
+        for (kernel, val), pts in sorted(groups.items()):
             pts.sort(key=lambda r: r["cpu"])
-            marker = "o" if kernel == "lucy" else "s"
-            ls = "-" if kernel == "lucy" else "--"
-            ax.loglog([r["cpu"] for r in pts], [r[key] for r in pts], marker=marker, ls=ls, ms=5,
-                      label=f"{kernel}, {fmt_knob.format(val)}")
+            marker, ls = ("o", "-") if kernel == "lucy" else ("s", "--")
+            text = fmt_knob.format(val) if case != "hydrostatic" else pts[0]["label"]
+            ax.loglog([r["cpu"] for r in pts], [r[key] for r in pts], marker=marker, ls=ls, ms=4, lw=1,
+                      color=f"C{values.index(val)}", label=f"{kernel}, {text}")
             for r in pts:
-                ax.annotate(r["label"], (r["cpu"], r[key]), fontsize=6.5, xytext=(3, 3), textcoords="offset points")
+                ax.annotate(res(r), (r["cpu"], r[key]), fontsize=6, xytext=(2, 2), textcoords="offset points",
+                            color=f"C{values.index(val)}")
         ax.set_title(title, fontsize=10)
         ax.set_xlabel("CPU time of the run (s, 1 rank)")
         ax.set_ylabel(ylabel, fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
-    fig.suptitle("SPH error against cost (lammps-dmp, benchmarks/trade.py)", fontsize=11)
+    fig.suptitle("SPH error against cost (lammps-dmp, benchmarks/trade.py): points labelled by resolution",
+                 fontsize=10)
     fig.tight_layout()
     fig.savefig(png, dpi=80)
     return png

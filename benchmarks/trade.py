@@ -101,6 +101,9 @@ def cavity_point(args, work, nr, cfl, kernel):
     os.makedirs(d, exist_ok=True)
     r = cached(d, args.reuse)
     if r:
+        if "ke_max_over_work" not in r:  # a point stored before the column existed
+            with open(os.path.join(d, "collapse.json")) as fh:
+                r["ke_max_over_work"] = json.load(fh).get("ke_max_over_work")
         return r
     cmd = [sys.executable, COLLAPSE, "--nr", str(nr), "--np", str(args.np), "--out", d,
            "--var", "cfl", str(cfl), "--var", "kernel", kernel]
@@ -118,6 +121,7 @@ def cavity_point(args, work, nr, cfl, kernel):
     res.update(cost_of(os.path.join(d, "log.lammps")))
     res["t_c_ratio"] = s.get("t_c_sph")
     res["max_dev"] = s.get("max_dev")
+    res["ke_max_over_work"] = s.get("ke_max_over_work")
     res["error"] = None if res["t_c_ratio"] is None else abs(res["t_c_ratio"] - 1.0)
     res["label"] = f"R0/{nr}"
     return store(d, res)
@@ -137,17 +141,18 @@ def cavity(args, work):
     L = ["# Speed/accuracy trade: Rayleigh collapse of a cylindrical cavity (examples/nasg_cavity)\n",
          f"`benchmarks/trade.py {' '.join(sys.argv[1:])}`, {args.np} rank(s); error of the SPH collapse time "
          "(to 0.4 R0, plus the analytic last stage) against the analytic one, largest deviation of R(t) "
-         "for R >= 0.4 R0; CPU time of all ranks; load: the machine's 5-min load average at the end of the run.\n",
+         "for R >= 0.4 R0; largest kinetic energy before t_c over the work dp pi R0^2 (above 1: noise grows); "
+         "CPU time of all ranks; load: the machine's 5-min load average at the end of the run.\n",
          "| kernel | particles per R0 | dt / (h/c) | particles | steps | particle-steps | wall (s) | CPU (s) "
-         "| collapse time SPH/analytic | largest deviation of R(t) | load |",
-         "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+         "| collapse time SPH/analytic | largest deviation of R(t) | largest kinetic energy / work | load |",
+         "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
     for r in rows:
         if not r["ok"]:
-            L.append(f"| {r['kernel']} | {r['nr']} | {r['cfl']} | – | – | – | {r['wall']:.0f} | {r['cpu']:.0f} | failed | – | – |")
+            L.append(f"| {r['kernel']} | {r['nr']} | {r['cfl']} | – | – | – | {r['wall']:.0f} | {r['cpu']:.0f} | failed | – | – | – |")
             continue
         L.append(f"| {r['kernel']} | {r['nr']} | {r['cfl']} | {r['atoms']} | {r['steps']} | {r['particle_steps']:.3g} "
                  f"| {r['wall']:.0f} | {r['cpu']:.0f} | {fmt(r['t_c_ratio'], '.4f')} "
-                 f"| {fmt(r['max_dev'] * 100 if r['max_dev'] is not None else None, '.1f')} % | {fmt(r.get('load'), '.1f')} |")
+                 f"| {fmt(r['max_dev'] * 100 if r['max_dev'] is not None else None, '.1f')} % | {fmt(r.get('ke_max_over_work'), '.3f')} | {fmt(r.get('load'), '.1f')} |")
     return rows, L
 
 
@@ -399,6 +404,10 @@ def plot(out, png):
             for r in pts:
                 ax.annotate(res(r), (r["cpu"], r[key]), fontsize=6, xytext=(2, 2), textcoords="offset points",
                             color=f"C{values.index(val)}")
+        noisy = [r for r in rows if (r.get("ke_max_over_work") or 0) > 1.0]
+        if noisy:  # the cavity's kinetic energy outgrew the work of the pressure: noise, not collapse
+            ax.scatter([r["cpu"] for r in noisy], [r[key] for r in noisy], marker="x", s=40, color="k", zorder=3,
+                       label="kinetic energy > work: noise grows")
         ax.set_title(title, fontsize=10)
         ax.set_xlabel("CPU time of the run (s, 1 rank)")
         ax.set_ylabel(ylabel, fontsize=9)

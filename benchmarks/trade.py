@@ -412,7 +412,9 @@ def plot(out, png):
         ax.set_xlabel("CPU time of the run (s, 1 rank)")
         ax.set_ylabel(ylabel, fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=7)
+        if case == "cavity":  # room for the legend below the points
+            ax.set_ylim(bottom=min(r[key] for r in rows) / 4)
+        ax.legend(fontsize=7, loc="lower left" if case == "cavity" else "best")
     fig.suptitle("SPH error against cost (lammps-dmp, benchmarks/trade.py): points labelled by resolution",
                  fontsize=10)
     fig.tight_layout()

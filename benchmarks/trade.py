@@ -23,13 +23,14 @@ A point whose result exists under the work directory is reused with --reuse (so 
 filled point by point). Writes target/bench/trade_<case>.md and .json; every run also redraws
 target/bench/trade.png from all cases' results (--png elsewhere, e.g. doc/figures/trade.png).
 
-    benchmarks/trade.py --case cavity --nr 6 8 10 --cfl 0.025 0.05
-    benchmarks/trade.py --case channel --ny 20 40 --fdiff 0.03 0.015
-    benchmarks/trade.py --case hydrostatic --n 20 40 --rhosum 0 1 5 20
+    benchmarks/trade.py --case cavity          # nr 6 8 10 12, cfl 0.025 0.05, lucy and wendland: ~21 min
+    benchmarks/trade.py --case channel         # ny 20 40 80, fdiff 0.05 0.03 0.015: ~2 min
+    benchmarks/trade.py --case hydrostatic     # n 20 40 80, rhosum 0 1 5 20: ~13 min
+    benchmarks/trade.py --plot --png doc/figures/trade.png
+(the grids of README's "Speed and accuracy", CPU times on 1 rank).
 """
 import argparse
 import json
-import math
 import os
 import re
 import resource
@@ -427,12 +428,12 @@ def main():
     ap.add_argument("--case", choices=CASES, default="cavity")
     ap.add_argument("--plot", action="store_true", help="no runs: redraw the plot from the stored results")
     ap.add_argument("--kernel", nargs="+", default=["lucy", "wendland"])
-    ap.add_argument("--nr", type=int, nargs="+", default=[6, 8, 10], help="cavity: particles per R0")
+    ap.add_argument("--nr", type=int, nargs="+", default=[6, 8, 10, 12], help="cavity: particles per R0")
     ap.add_argument("--cfl", type=float, nargs="+", default=[0.025, 0.05], help="cavity: dt / (h/c)")
-    ap.add_argument("--ny", type=int, nargs="+", default=[20, 40], help="channel: spacings across (even)")
-    ap.add_argument("--fdiff", type=float, nargs="+", default=[0.03, 0.015], help="channel: dt / (h^2/nu)")
+    ap.add_argument("--ny", type=int, nargs="+", default=[20, 40, 80], help="channel: spacings across (even)")
+    ap.add_argument("--fdiff", type=float, nargs="+", default=[0.05, 0.03, 0.015], help="channel: dt / (h^2/nu)")
     ap.add_argument("--m", type=float, default=2.0, help="channel: viscosity ratio mu(Tc)/mu(Th)")
-    ap.add_argument("--n", type=int, nargs="+", default=[20, 40], help="hydrostatic: particles across")
+    ap.add_argument("--n", type=int, nargs="+", default=[20, 40, 80], help="hydrostatic: particles across")
     ap.add_argument("--rhosum", type=int, nargs="+", default=[0, 1, 5, 20],
                     help="hydrostatic: sph/rhosum every N steps (0: continuity only)")
     ap.add_argument("--tend", type=float, help="run length: cavity in t_c (default 1.05), hydrostatic in s "
@@ -454,9 +455,9 @@ def main():
         with open(os.path.join(out, f"trade_{args.case}.md"), "w") as fh:
             fh.write("\n".join(L) + "\n")
         print(f"report: {os.path.join(out, f'trade_{args.case}.md')}")
-        if not all(r["ok"] for r in rows):
-            plot(out, png)
-            sys.exit("trade.py: some points failed (see the report)")
+        failed = sum(not r["ok"] for r in rows)
+        if failed:  # a run LAMMPS stopped (e.g. a time step past the stable one) is a result too
+            print(f"trade.py: {failed} point(s) failed: 'failed' rows in the report, their logs under {work}")
     p = plot(out, png)
     if p:
         print(f"plot: {p}")

@@ -244,20 +244,9 @@ def tait_hydrostatic(y, rho0, c0, g, p_mean):
 def read_dump(path):
     """Snapshots of a custom dump: list of (step, {column: array})."""
     import numpy as np
-    snaps = []
-    with open(path) as fh:
-        lines = fh.read().splitlines()
-    i = 0
-    while i < len(lines):
-        if lines[i].startswith("ITEM: TIMESTEP"):
-            step, n = int(lines[i + 1]), int(lines[i + 3])
-            cols = lines[i + 8].split()[2:]
-            data = np.array([[float(v) for v in l.split()] for l in lines[i + 9:i + 9 + n]]).reshape(n, len(cols))
-            snaps.append((step, {c: data[:, k] for k, c in enumerate(cols)}))
-            i += 9 + n
-        else:
-            i += 1
-    return snaps
+    sys.path.insert(0, os.path.join(ROOT, "examples"))
+    from lammps_log import dump_frames
+    return [(step, {c: np.asarray(v) for c, v in cols.items()}) for step, cols in dump_frames(path)]
 
 
 def hydro_analyse(d):

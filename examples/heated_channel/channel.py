@@ -29,6 +29,9 @@ import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from lammps_log import dump_frames  # noqa: E402
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 DECK = os.path.join(HERE, "in.heated_channel")
@@ -58,21 +61,7 @@ def analytic(y, L, tc, m, G):
 
 def read_dump(path):
     """Snapshots of profile.dump: (step, dict column -> array)."""
-    snaps = []
-    with open(path) as fh:
-        lines = fh.read().splitlines()
-    i = 0
-    while i < len(lines):
-        if lines[i].startswith("ITEM: TIMESTEP"):
-            step = int(lines[i + 1])
-            n = int(lines[i + 3])
-            cols = lines[i + 8].split()[2:]
-            data = np.array([[float(v) for v in l.split()] for l in lines[i + 9:i + 9 + n]])
-            snaps.append((step, {c: data[:, k] for k, c in enumerate(cols)}))
-            i += 9 + n
-        else:
-            i += 1
-    return snaps
+    return [(step, {c: np.asarray(v) for c, v in cols.items()}) for step, cols in dump_frames(path)]
 
 
 def rows(snap, ny, L):

@@ -237,6 +237,32 @@ fn kernel_fd<K: Kernel>(pc: &PairConst, rsq: f64) -> f64 {
     K::fd(pc.h, rsq, pc.ih, pc.ihsq)
 }
 
+/// Neighbour `jraw` of the atom at `xi` (type-pair row `row`): its index, Δx = x_i − x_j, r²
+/// and the type pair's constants. `x` and `typ` have one entry per atom (owned and ghost): one
+/// check of the index here lets the compiler drop the bounds checks of the loops' other
+/// per-atom arrays when they are cut to the same length.
+#[inline(always)]
+fn neighbour<'r>(xi: [f64; 3], row: &'r [PairConst], x: &[[f64; 3]], typ: &[i32], jraw: i32) -> (usize, [f64; 3], f64, &'r PairConst) {
+    let nall = x.len();
+    let j = (jraw & NEIGHMASK) as usize;
+    assert!(j < nall, "neighbour index {j} beyond the {nall} atoms");
+    let del = sub(xi, x[j]);
+    (j, del, dot(del, del), &row[typ[j] as usize])
+}
+
+/// The neighbours of the atom at `xi` within the cutoff of their type pair, as [`neighbour`]
+/// gives them (an r² that is not below the cutoff, NaN aside, skips the neighbour).
+#[inline(always)]
+fn within_cutoff<'a>(
+    xi: [f64; 3],
+    row: &'a [PairConst],
+    x: &'a [[f64; 3]],
+    typ: &'a [i32],
+    neigh: &'a [i32],
+) -> impl Iterator<Item = (usize, [f64; 3], f64, &'a PairConst)> + 'a {
+    neigh.iter().map(move |&jraw| neighbour(xi, row, x, typ, jraw)).filter(|&(_, _, rsq, pc)| !(rsq >= pc.cutsq))
+}
+
 /// `x` if `keep`, else +0.0, without a branch (a select of the bits: exact).
 #[inline(always)]
 fn keep_if(keep: bool, x: f64) -> f64 {
@@ -284,15 +310,7 @@ pub fn monaghan<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: 
         let [fi, ci] = state[i];
         let ai = visc.atom(i);
         let (mut fsum, mut drho_i, mut de_i) = (f[i], drho[i], desph[i]);
-        for &jraw in list.neighbors(i) {
-            let j = (jraw & NEIGHMASK) as usize;
-            assert!(j < nall, "neighbour index {j} beyond the {nall} atoms");
-            let del = sub(xi, x[j]);
-            let rsq = dot(del, del);
-            let pc = &row[typ[j] as usize];
-            if rsq >= pc.cutsq {
-                continue;
-            }
+        for (j, del, rsq, pc) in within_cutoff(xi, row, x, typ, list.neighbors(i)) {
             let wfd = kernel_fd::<K>(pc, rsq);
             let [mut fj, cj] = state[j];
             let mut fi = fi;
@@ -366,15 +384,7 @@ pub fn morris<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
         let fi = state[i][0];
         let ai = visc.atom(i);
         let (mut fsum, mut drho_i, mut de_i) = (f[i], drho[i], desph[i]);
-        for &jraw in list.neighbors(i) {
-            let j = (jraw & NEIGHMASK) as usize;
-            assert!(j < nall, "neighbour index {j} beyond the {nall} atoms");
-            let del = sub(xi, x[j]);
-            let rsq = dot(del, del);
-            let pc = &row[typ[j] as usize];
-            if rsq >= pc.cutsq {
-                continue;
-            }
+        for (j, del, rsq, pc) in within_cutoff(xi, row, x, typ, list.neighbors(i)) {
             let wfd = kernel_fd::<K>(pc, rsq);
             let fj = state[j][0];
             let vel = sub(vi, v[j]);
@@ -426,15 +436,7 @@ pub fn heat_conduction<K: Kernel, L: NeighborList>(tab: &TypePairs, p: &Particle
         let (rhoi, ei) = (rho[i], esph[i]);
         let row = tab.row(typ[i] as usize);
         let mut de_i = desph[i];
-        for &jraw in list.neighbors(i) {
-            let j = (jraw & NEIGHMASK) as usize;
-            assert!(j < nall, "neighbour index {j} beyond the {nall} atoms");
-            let del = sub(xi, x[j]);
-            let rsq = dot(del, del);
-            let pc = &row[typ[j] as usize];
-            if rsq >= pc.cutsq {
-                continue;
-            }
+        for (j, _, rsq, pc) in within_cutoff(xi, row, x, typ, list.neighbors(i)) {
             let wfd = kernel_fd::<K>(pc, rsq);
             let mut de = pc.mred2;
             de *= (rhoi + rho[j]) / (rhoi * rho[j]);
@@ -511,11 +513,7 @@ fn rho_sum_pairs<D: Dim, L: NeighborList, const WENDLAND: bool, const KEEP: bool
         let mi = row[itype].jmass;
         let mut rho_i = 0.0;
         for &jraw in list.neighbors(i) {
-            let j = (jraw & NEIGHMASK) as usize;
-            assert!(j < nall, "neighbour index {j} beyond the {nall} atoms");
-            let del = sub(xi, x[j]);
-            let rsq = dot(del, del);
-            let pc = &row[typ[j] as usize];
+            let (j, _, rsq, pc) = neighbour(xi, row, x, typ, jraw);
             // no branch on the cutoff (mispredicted on the neighbour skin): beyond it both
             // atoms receive +0.0
             let w = if WENDLAND { wendland_w_sq::<D>(rsq, pc.ih, pc.ihsq) } else { D::quartic_w(rsq, pc.ih, pc.ihsq) };

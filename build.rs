@@ -28,6 +28,44 @@ fn lammps_tree(manifest: &Path) -> PathBuf {
     PathBuf::from(String::from_utf8_lossy(&out.stdout).trim())
 }
 
+/// Debian's multiarch triplet (x86_64-linux-gnu, aarch64-linux-gnu, ...): where liblammps is.
+fn multiarch() -> String {
+    for (cmd, args) in [("dpkg-architecture", &["-qDEB_HOST_MULTIARCH"][..]), ("gcc", &["-print-multiarch"][..])] {
+        if let Ok(o) = Command::new(cmd).args(args).output() {
+            let s = String::from_utf8_lossy(&o.stdout).trim().to_string();
+            if o.status.success() && !s.is_empty() {
+                return s;
+            }
+        }
+    }
+    fail("cannot tell Debian's multiarch triplet (neither dpkg-architecture nor gcc -print-multiarch answered)")
+}
+
+/// The LAMMPS version of a source tree as YYYYMMDD, from src/version.h
+/// (`#define LAMMPS_VERSION "4 Feb 2025"`): the shim's cpp-shim/lammps_compat.h keys on it.
+fn lammps_version(src: &Path) -> u32 {
+    let text = std::fs::read_to_string(src.join("version.h"))
+        .unwrap_or_else(|e| fail(&format!("cannot read {}/version.h: {e}", src.display())));
+    let date = text
+        .lines()
+        .find_map(|l| l.strip_prefix("#define LAMMPS_VERSION "))
+        .map(|v| v.trim().trim_matches('"').to_string())
+        .unwrap_or_else(|| fail(&format!("{}/version.h has no LAMMPS_VERSION", src.display())));
+    const MONTHS: [&str; 12] = ["Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov", "Dec"];
+    let parts: Vec<&str> = date.split_whitespace().collect();
+    let parsed = match parts.as_slice() {
+        [d, m, y] => match (d.parse::<u32>(), MONTHS.iter().position(|x| x == m), y.parse::<u32>()) {
+            (Ok(d), Some(m), Ok(y)) => Some(y * 10000 + (m as u32 + 1) * 100 + d),
+            _ => None,
+        },
+        _ => None,
+    };
+    parsed.unwrap_or_else(|| fail(&format!("cannot read the LAMMPS version date '{date}' of {}/version.h", src.display())))
+}
+
+/// The LAMMPS versions cpp-shim/lammps_compat.h was tested with (keep the two lists equal).
+const TESTED_VERSIONS: [u32; 2] = [20210929, 20250204];
+
 fn mpi_include_dirs() -> Vec<PathBuf> {
     let out = Command::new("mpicxx").arg("--showme:incdirs").output();
     match out {
@@ -43,7 +81,10 @@ fn main() {
     println!("cargo:rerun-if-changed=cbindgen.toml");
     println!("cargo:rerun-if-env-changed=DMP_LAMMPS_TREE");
 
-    if !Path::new("/usr/lib/x86_64-linux-gnu/liblammps.so").exists() && env::var("DMP_LAMMPS_TREE").is_err() {
+    let libdir = PathBuf::from("/usr/lib").join(multiarch());
+    // another installed LAMMPS version is another source tree and another shim
+    println!("cargo:rerun-if-changed={}", libdir.join("liblammps.so.0").display());
+    if !libdir.join("liblammps.so").exists() && env::var("DMP_LAMMPS_TREE").is_err() {
         fail("liblammps.so not found: apt-get install lammps liblammps-dev");
     }
 
@@ -64,6 +105,13 @@ fn main() {
     if !src.join("pair.h").exists() {
         fail(&format!("{} has no LAMMPS src/pair.h", src.display()));
     }
+    let version = lammps_version(&src);
+    if !TESTED_VERSIONS.contains(&version) {
+        println!(
+            "cargo:warning=lammps-dmp: LAMMPS {version} is not one of the tested versions {TESTED_VERSIONS:?} \
+             (cpp-shim/lammps_compat.h): building anyway"
+        );
+    }
     let mut files: Vec<PathBuf> = std::fs::read_dir(manifest.join("cpp-shim"))
         .unwrap()
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -77,7 +125,8 @@ fn main() {
         .include(&src)
         .define("LAMMPS_SMALLBIG", None)
         .define("OMPI_SKIP_MPICXX", "1")
-        .flag("-std=c++11")
+        .define("DMP_LAMMPS_VERSION", version.to_string().as_str())
+        .flag("-std=c++17")
         .flag_if_supported("-Wno-unused-parameter")
         // ERROR lines name the shim's sources as cpp-shim/<file>.cpp, as LAMMPS' own name src/...,
         // wherever the package was built
@@ -88,7 +137,7 @@ fn main() {
     }
     b.compile("dmpshim");
 
-    println!("cargo:rustc-link-search=native=/usr/lib/x86_64-linux-gnu");
+    println!("cargo:rustc-link-search=native={}", libdir.display());
     println!("cargo:rustc-link-lib=dylib=lammps");
     println!("cargo:rustc-link-lib=dylib=mpi");
     println!("cargo:rustc-link-lib=dylib=dl");

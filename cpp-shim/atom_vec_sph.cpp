@@ -2,6 +2,8 @@
 // the fields named below generically; this class only names them and sets their defaults.
 #include "atom_vec_sph.h"
 
+#include "lammps_compat.h"
+
 #include "atom.h"
 #include "error.h"
 
@@ -25,19 +27,19 @@ AtomVecSPH::AtomVecSPH(LAMMPS *lmp) :
 
   // what each AtomVec operation carries besides the defaults (id, type, x, v, f, ...):
   // ghosts need the state the pair loops read, owners get back the rates ghosts received
-  fields_grow = (char *) "rho drho esph desph cv vest";
-  fields_copy = (char *) "rho drho esph desph cv vest";
-  fields_comm = (char *) "rho esph vest";
-  fields_comm_vel = (char *) "rho esph vest";
-  fields_reverse = (char *) "drho desph";
-  fields_border = (char *) "rho esph cv vest";
-  fields_border_vel = (char *) "rho esph cv vest";
-  fields_exchange = (char *) "rho esph cv vest";
-  fields_restart = (char *) "rho esph cv vest";
-  fields_create = (char *) "rho esph cv vest desph drho";
+  compat::set_fields(fields_grow, "rho drho esph desph cv vest");
+  compat::set_fields(fields_copy, "rho drho esph desph cv vest");
+  compat::set_fields(fields_comm, "rho esph vest");
+  compat::set_fields(fields_comm_vel, "rho esph vest");
+  compat::set_fields(fields_reverse, "drho desph");
+  compat::set_fields(fields_border, "rho esph cv vest");
+  compat::set_fields(fields_border_vel, "rho esph cv vest");
+  compat::set_fields(fields_exchange, "rho esph cv vest");
+  compat::set_fields(fields_restart, "rho esph cv vest");
+  compat::set_fields(fields_create, "rho esph cv vest desph drho");
   // data file "Atoms" line: atom-ID atom-type rho esph cv x y z
-  fields_data_atom = (char *) "id type rho esph cv x";
-  fields_data_vel = (char *) "id v";
+  compat::set_fields(fields_data_atom, "id type rho esph cv x");
+  compat::set_fields(fields_data_vel, "id v");
 
   setup_fields();
 }
@@ -80,10 +82,10 @@ void AtomVecSPH::data_atom_post(int i)
 // names usable in compute property/atom (and so in dumps)
 static const char *const property_names[] = {"rho", "drho", "esph", "desph", "cv"};
 
-int AtomVecSPH::property_atom(char *name)
+int AtomVecSPH::property_atom(compat::PropertyName name)
 {
   for (int k = 0; k < 5; k++)
-    if (strcmp(name, property_names[k]) == 0) return k;
+    if (strcmp(compat::c_str(name), property_names[k]) == 0) return k;
   return -1;
 }
 

@@ -4,6 +4,7 @@
 #define DMP_ATOM_VEC_SPH_H
 
 #include "atom_vec.h"
+#include "lammps_compat.h"
 
 namespace dmp {
 
@@ -15,7 +16,7 @@ class AtomVecSPH : public LAMMPS_NS::AtomVec {
   void force_clear(int n, size_t nbytes) override;
   void create_atom_post(int i) override;
   void data_atom_post(int i) override;
-  int property_atom(char *name) override;
+  int property_atom(compat::PropertyName name) override;
   void pack_property_atom(int index, double *buf, int nvalues, int groupbit) override;
 
  private:

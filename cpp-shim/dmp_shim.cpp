@@ -5,6 +5,7 @@
 #include "comm.h"
 #include "error.h"
 #include "lammps.h"
+#include "neigh_list.h"
 
 #include <climits>
 #include <cstring>
@@ -35,6 +36,11 @@ DmpAtoms atoms_view(Atom *atom)
   a.mass = atom->mass;
   a.ntypes = atom->ntypes;
   return a;
+}
+
+DmpNeighList neigh_view(NeighList *list)
+{
+  return {list->inum, list->ilist, list->numneigh, list->firstneigh};
 }
 
 DmpIntegrate integrate_view(Atom *atom, int nlocal, int groupbit, double dtf, double dtv, double dth)

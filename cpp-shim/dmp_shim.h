@@ -9,12 +9,14 @@
 namespace LAMMPS_NS {
 class LAMMPS;
 class Atom;
+class NeighList;
 }
 
 namespace dmp {
 
 // Views of LAMMPS' per-atom arrays for one call into Rust.
 DmpAtoms atoms_view(LAMMPS_NS::Atom *atom);
+DmpNeighList neigh_view(LAMMPS_NS::NeighList *list);
 DmpIntegrate integrate_view(LAMMPS_NS::Atom *atom, int nlocal, int groupbit, double dtf, double dtv,
                             double dth);
 

@@ -2,6 +2,7 @@
 #include "fix_sph.h"
 
 #include "dmp_shim.h"
+#include "lammps_compat.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -70,7 +71,7 @@ void FixSPH::setup_pre_force(int)
 {
   if (stationary) return;
   stage(SETUP);
-  comm->forward_comm_fix(this);
+  compat::forward_comm(comm, this);
 }
 
 // After the setup force evaluation: a NaN or infinity in the force or rates is reported now,

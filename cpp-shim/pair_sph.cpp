@@ -2,6 +2,7 @@
 #include "pair_sph.h"
 
 #include "dmp_shim.h"
+#include "lammps_compat.h"
 #include "viscosity_command.h"
 
 #include "atom.h"
@@ -9,9 +10,6 @@
 #include "error.h"
 #include "force.h"
 #include "memory.h"
-#include "neigh_list.h"
-#include "neigh_request.h"
-#include "neighbor.h"
 
 #include <cstring>
 
@@ -66,15 +64,6 @@ void PairSPH::coeff(int narg, char **arg)
   check(dmp_pair_coeff(core, atom->ntypes, narg, arg, setflag[0], &err), err);
 }
 
-void PairSPH::request_list(bool full)
-{
-  int irequest = neighbor->request(this, instance_me);
-  if (full) {
-    neighbor->requests[irequest]->half = 0;
-    neighbor->requests[irequest]->full = 1;
-  }
-}
-
 void PairSPH::init_style()
 {
   bool heat = (kind == HEATCONDUCTION);
@@ -82,7 +71,7 @@ void PairSPH::init_style()
   if (!atom->mass) error->all(FLERR, std::string(name) + " requires per-type masses");
   DmpError err;
   check(dmp_pair_init(core, viscosity_rules(lmp), &err), err);
-  request_list(false);
+  compat::request_neighbor_list(this, neighbor, instance_me);
 }
 
 void *PairSPH::extract(const char *str, int &dim)
@@ -103,7 +92,7 @@ void PairSPH::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   DmpAtoms a = atoms_view(atom);
-  DmpNeighList l = {list->inum, list->ilist, list->numneigh, list->firstneigh};
+  DmpNeighList l = neigh_view(list);
   DmpVirial v = {vflag_global ? virial : nullptr, (vflag_atom && vatom) ? vatom[0] : nullptr};
   DmpError err;
   check(dmp_pair_compute(core, &a, &l, cutsq[0], domain->dimension, force->newton_pair, &v, &err), err, false);

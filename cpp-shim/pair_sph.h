@@ -37,7 +37,6 @@ class PairSPH : public LAMMPS_NS::Pair {
   const char *name;    // "pair_style sph/..."
   void allocate();
   void check(bool ok, const DmpError &err, bool all = true);
-  void request_list(bool full);
 };
 
 }    // namespace dmp

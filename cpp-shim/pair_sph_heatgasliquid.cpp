@@ -2,6 +2,7 @@
 #include "pair_sph_heatgasliquid.h"
 
 #include "dmp_shim.h"
+#include "lammps_compat.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -9,8 +10,6 @@
 #include "error.h"
 #include "force.h"
 #include "memory.h"
-#include "neigh_list.h"
-#include "neighbor.h"
 #include "update.h"
 
 #include <mpi.h>
@@ -80,7 +79,7 @@ void PairSPHHeatGasLiquid::init_style()
   if (!atom->mass) error->all(FLERR, std::string(NAME) + " requires per-type masses");
   DmpError err;
   check(dmp_heatgasliquid_init(core, &err), err);
-  neighbor->request(this, instance_me);
+  compat::request_neighbor_list(this, neighbor, instance_me);
   check_timestep();
 }
 
@@ -111,7 +110,7 @@ void PairSPHHeatGasLiquid::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);    // a heat style: no forces, no energy or virial to tally
   DmpAtoms a = atoms_view(atom);
-  DmpNeighList l = {list->inum, list->ilist, list->numneigh, list->firstneigh};
+  DmpNeighList l = neigh_view(list);
   DmpError err;
   check(dmp_heatgasliquid_compute(core, &a, &l, cutsq[0], domain->dimension, force->newton_pair, &err), err, false);
 }

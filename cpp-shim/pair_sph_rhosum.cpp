@@ -4,6 +4,7 @@
 #include "pair_sph_rhosum.h"
 
 #include "dmp_shim.h"
+#include "lammps_compat.h"
 #include "fix_sph_fullstationary.h"
 
 #include "atom.h"
@@ -11,7 +12,6 @@
 #include "domain.h"
 #include "error.h"
 #include "force.h"
-#include "neigh_list.h"
 #include "update.h"
 
 #include <algorithm>
@@ -32,22 +32,22 @@ void PairSPHRhoSum::init_style()
   DmpError err;
   check(dmp_pair_init(core, nullptr, &err), err);
   frozen = fullstationary_groupbits(lmp);
-  request_list(false);
+  compat::request_neighbor_list(this, neighbor, instance_me);
 }
 
 void PairSPHRhoSum::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   DmpAtoms a = atoms_view(atom);
-  DmpNeighList l = {list->inum, list->ilist, list->numneigh, list->firstneigh};
+  DmpNeighList l = neigh_view(list);
   DmpError err;
   int newton = force->newton_pair;
   int did = dmp_pair_rho_sum(core, &a, &l, cutsq[0], domain->dimension, newton, update->ntimestep, atom->mask,
                              frozen, &err);
   check(did >= 0, err, false);
   if (!did) return;
-  if (newton) comm->reverse_comm_pair(this);
-  comm->forward_comm_pair(this);
+  if (newton) compat::reverse_comm(comm, this);
+  compat::forward_comm(comm, this);
 }
 
 int PairSPHRhoSum::pack_reverse_comm(int n, int first, double *buf)

@@ -20,16 +20,21 @@
 #include "viscosity_command.h"
 
 #include "atom.h"
+#include "comm.h"
 #include "force.h"
 #include "input.h"
 #include "lammps.h"
 #include "lammpsplugin.h"
 #include "modify.h"
+#include "utils.h"
 #include "version.h"
 
 #include <dlfcn.h>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
+#include <vector>
 
 using namespace LAMMPS_NS;
 using namespace dmp;
@@ -96,10 +101,42 @@ void start_state_if_fresh(LAMMPS *lmp)
 
 const char *const atom_styles[] = {"sph", "meso"};
 
+// Styles of the running LAMMPS that ours took the place of ("pair_style sph/taitwater", ...):
+// on a LAMMPS built with its SPH package (Debian 13) the deck's styles are then ours.
+std::vector<std::string> replaced;
+
+// Enter one style into one registry, noting a different style it replaces.
+template <class Map, class Creator> void enter(Map *map, const char *kind, const char *name, Creator create, int &n)
+{
+  if (!name) return;
+  auto it = map->find(name);
+  if (it != map->end() && it->second != create) {
+    std::string what = std::string(kind) + " " + name;
+    if (std::find(replaced.begin(), replaced.end(), what) == replaced.end()) replaced.push_back(what);
+  }
+  (*map)[name] = create;
+  n++;
+}
+
 int register_atom_styles(LAMMPS *lmp)
 {
-  for (const char *name : atom_styles) (*lmp->atom->avec_map)[name] = &create_atom_vec_sph;
-  return 2;
+  int n = 0;
+  for (const char *name : atom_styles) enter(lmp->atom->avec_map, "atom_style", name, &create_atom_vec_sph, n);
+  return n;
+}
+
+// Say once per process, in the log of the first instance that had any, which built-in styles
+// lammps-dmp replaces.
+void report_replaced(LAMMPS *lmp)
+{
+  static bool reported = false;
+  if (reported || replaced.empty()) return;
+  reported = true;
+  if (lmp->comm->me != 0) return;
+  std::string list;
+  for (const auto &r : replaced) list += (list.empty() ? "" : ", ") + r;
+  utils::logmesg(lmp, "lammps-dmp: replacing this LAMMPS' built-in " + list +
+                          " with lammps-dmp's (the stock binary without lammps-dmp runs the built-in ones)\n");
 }
 
 struct InputPeek : public Input {
@@ -112,23 +149,17 @@ int dmp::register_styles(LAMMPS *lmp)
 {
   start_state_if_fresh(lmp);
   int n = register_atom_styles(lmp);
-  for (const auto &p : pairs) (*lmp->force->pair_map)[p.name] = p.create, n++;
-  for (const auto &b : bonds) (*lmp->force->bond_map)[b.name] = b.create, n++;
-  for (const auto &f : fixes) {
-    (*lmp->modify->fix_map)[f.name] = f.create;
-    (*lmp->modify->fix_map)[f.alias] = f.create;
-    n += 2;
-  }
-  for (const auto &c : computes) {
-    (*lmp->modify->compute_map)[c.name] = c.create, n++;
-    if (c.alias) (*lmp->modify->compute_map)[c.alias] = c.create, n++;
-  }
-  for (const auto &c : commands) (*lmp->input->command_map)[c.name] = c.create, n++;
+  for (const auto &p : pairs) enter(lmp->force->pair_map, "pair_style", p.name, p.create, n);
+  for (const auto &b : bonds) enter(lmp->force->bond_map, "bond_style", b.name, b.create, n);
+  for (const auto &f : fixes)
+    for (const char *name : {f.name, f.alias}) enter(lmp->modify->fix_map, "fix", name, f.create, n);
+  for (const auto &c : computes)
+    for (const char *name : {c.name, c.alias}) enter(lmp->modify->compute_map, "compute", name, c.create, n);
+  for (const auto &c : commands) enter(lmp->input->command_map, "command", c.name, c.create, n);
   // a LAMMPS with the PLUGIN package keeps its own plugin command
-  if (lmp->input->command_map->find("plugin") == lmp->input->command_map->end()) {
-    (*lmp->input->command_map)["plugin"] = &create_plugin_command;
-    n++;
-  }
+  if (lmp->input->command_map->find("plugin") == lmp->input->command_map->end())
+    enter(lmp->input->command_map, "command", "plugin", &create_plugin_command, n);
+  report_replaced(lmp);
   return n;
 }
 

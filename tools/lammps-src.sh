@@ -16,25 +16,36 @@ dpkg-query -W -f='${Status}' liblammps-dev 2>/dev/null | grep -q "install ok ins
 src_ver=$(dpkg-query -W -f='${source:Version}' lammps)
 
 tree="$cache/lammps-$src_ver"
+# the upstream part of the version names the orig tarball (no epoch, no Debian revision)
+up_ver=${src_ver#*:}; up_ver=${up_ver%-*}
 if [ -f "$tree/.complete" ]; then echo "$tree"; exit 0; fi
 
 mkdir -p "$cache/apt/lists/partial" "$cache/apt/cache/archives/partial" "$cache/dl"
+# the suites that may hold the installed version's source: this system's release first, then
+# the releases lammps-dmp supports (apt picks the exact version from whichever has it)
+codename=$(. /etc/os-release 2>/dev/null && echo "${VERSION_CODENAME:-}") || codename=""
+suites=""
+for s in $codename bookworm trixie; do
+  case " $suites " in *" $s "*) ;; *) suites="$suites $s $s-updates" ;; esac
+done
 cat > "$cache/apt/deb-src.sources" <<SRC
 Types: deb-src
-URIs: http://deb.debian.org/debian
-Suites: bookworm bookworm-updates
+URIs: ${DMP_DEBIAN_MIRROR:-http://deb.debian.org/debian}
+Suites:$suites
 Components: main
 Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
 SRC
 opts=(-o "Dir::Etc::SourceList=$cache/apt/deb-src.sources" -o Dir::Etc::SourceParts=/dev/null
       -o "Dir::State::Lists=$cache/apt/lists" -o "Dir::Cache=$cache/apt/cache"
       -o APT::Sandbox::User=root -qq)
-if ! ls "$cache"/dl/lammps_*.orig.tar.* >/dev/null 2>&1; then
+if ! ls "$cache"/dl/lammps_"$up_ver".orig.tar.* >/dev/null 2>&1; then
   apt-get "${opts[@]}" update >&2 || die "cannot read Debian's deb-src index (network?)"
-  (cd "$cache/dl" && apt-get "${opts[@]}" source --download-only "lammps=$src_ver" >&2) \
-    || die "no Debian source package for lammps=$src_ver: lammps-dmp needs a lammps version whose source is in bookworm"
+  # (apt-get may fail on a missing .dsc after it fetched the tarballs: judge by the files)
+  (cd "$cache/dl" && apt-get "${opts[@]}" source --download-only "lammps=$src_ver" >&2) || true
+  ls "$cache"/dl/lammps_"$up_ver".orig.tar.* >/dev/null 2>&1 \
+    || die "no Debian source package for lammps=$src_ver in the suites$suites: lammps-dmp needs a lammps version whose source Debian still serves"
 fi
-orig=$(ls "$cache"/dl/lammps_*.orig.tar.* | head -n1)
+orig=$(ls "$cache"/dl/lammps_"$up_ver".orig.tar.* | head -n1)
 rm -rf "$tree.tmp" && mkdir -p "$tree.tmp"
 tar -xf "$orig" -C "$tree.tmp" --strip-components=1 --wildcards '*/src/*' '*/examples/PACKAGES/sph/*' >&2
 [ -f "$tree.tmp/src/pair.h" ] || die "source package of lammps=$src_ver has no src/pair.h"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Install what lammps-dmp needs on Debian bookworm, if it is missing: LAMMPS and its -dev
+# Install what lammps-dmp needs on Debian 12 or 13, if it is missing: LAMMPS and its -dev
 # package, Open MPI, python3-lammps, python3-matplotlib (for tests/plot_*.py and the plots of
 # examples/nasg_cavity), for the packaging (tools/build-deb.sh) and its tests dpkg-dev and
 # cmake, and valgrind (tests/test_valgrind.py). Rust crates are fetched by cargo itself.

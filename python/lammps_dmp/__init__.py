@@ -18,14 +18,17 @@ for an instance created before the import, call it again after each ``clear``.
 
 The library is, in this order: the ``library`` argument, the environment variable
 ``DMP_PLUGIN``, ``target/release/libdmpplugin.so`` of the source tree this module sits in,
-or the installed ``/usr/lib/x86_64-linux-gnu/lammps/plugins/libdmpplugin.so``.
+or the installed ``/usr/lib/<multiarch>/lammps/plugins/libdmpplugin.so``.
 """
 import ctypes
 import os
+import sysconfig
 
 __all__ = ["load", "library_path", "PluginNotFound"]
 
-INSTALLED = "/usr/lib/x86_64-linux-gnu/lammps/plugins/libdmpplugin.so"
+# Debian's python3 knows its multiarch triplet (x86_64-linux-gnu, aarch64-linux-gnu, ...)
+INSTALLED = os.path.join("/usr/lib", sysconfig.get_config_var("MULTIARCH") or "x86_64-linux-gnu",
+                         "lammps", "plugins", "libdmpplugin.so")
 _HERE = os.path.dirname(os.path.abspath(__file__))
 IN_TREE = os.path.normpath(os.path.join(_HERE, "..", "..", "target", "release", "libdmpplugin.so"))
 

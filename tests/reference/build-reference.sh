@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Build the *reference* for lammps-dmp's A/B tests (test infrastructure only).
 #
-# Compiles upstream's SPH package and PLUGIN command from Debian's source package
-# of the installed lammps (fetched by tools/lammps-src.sh, never copied into this
-# repository) into preloadable libraries for the stock /usr/bin/lmp:
-#   target/reference/libsphref.so     upstream SPH styles (+ pre-2020 "meso" aliases)
+# Compiles upstream's SPH package (where the stock LAMMPS lacks it: Debian 12) and PLUGIN
+# command from Debian's source package of the installed lammps (fetched by
+# tools/lammps-src.sh, never copied into this repository) into preloadable libraries for the
+# stock /usr/bin/lmp:
+#   target/reference/libsphref.so     upstream SPH styles (compiled, or the stock binary's
+#                                     built-in ones: Debian 13) + the pre-2020 "meso" names
 #   target/reference/libpluginref.so  upstream `plugin` command
 # Use them through tests/reference/lmp-ref and tests/reference/lmp-pluginref.
 # Idempotent: only what is out of date is rebuilt.
@@ -29,19 +31,24 @@ if [ -z "$CXX" ]; then
 fi
 command -v "$CXX" >/dev/null || die "compiler '$CXX' not found"
 
-libdir=/usr/lib/x86_64-linux-gnu
+multiarch=$(dpkg-architecture -qDEB_HOST_MULTIARCH 2>/dev/null || gcc -print-multiarch)
+libdir=/usr/lib/$multiarch
 if [ -e "$libdir/liblammps.so" ]; then liblammps=(-llammps)
 elif [ -e "$libdir/liblammps.so.0" ]; then liblammps=("$libdir/liblammps.so.0")
 else die "liblammps.so.0 not found in $libdir: apt-get install liblammps0 liblammps-dev"; fi
 
-cxxflags=(-std=c++11 -DLAMMPS_SMALLBIG -fPIC -O2 -I"$src")
+# the stock LAMMPS has the SPH package built in (Debian 13): that is the reference as it is
+builtin_sph=0
+if "${LAMMPS_DMP_LMP:-/usr/bin/lmp}" -h 2>/dev/null | grep -q 'sph/taitwater'; then builtin_sph=1; fi
+
+cxxflags=(-std=c++17 -DLAMMPS_SMALLBIG -fPIC -O2 -I"$src")
 ldflags=(-shared -Wl,--no-as-needed "${liblammps[@]}" -ldl)
 
 mkdir -p "$out/obj/sph" "$out/obj/plugin"
 
 # Everything is rebuilt when compiler, flags or source tree change.
 stamp="$out/obj/flags"
-want="$(command -v "$CXX") ${cxxflags[*]} ${ldflags[*]} $tree"
+want="$(command -v "$CXX") ${cxxflags[*]} ${ldflags[*]} $tree builtin_sph=$builtin_sph"
 if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
   rm -f "$out"/obj/sph/*.o "$out"/obj/plugin/*.o "$out"/*.so
   printf '%s\n' "$want" > "$stamp"
@@ -77,12 +84,17 @@ link() {
 }
 
 sph_objs=()
-for s in "$src"/SPH/*.cpp; do
-  o="$out/obj/sph/$(basename "${s%.cpp}").o"
-  compile "$s" "$o"
-  sph_objs+=("$o")
-done
-compile "$here/register_reference.cpp" "$out/obj/sph/register_reference.o" -I"$src/SPH"
+if [ "$builtin_sph" = 1 ]; then
+  echo "build-reference: the stock LAMMPS has the SPH styles built in: they are the reference" >&2
+  compile "$here/register_reference.cpp" "$out/obj/sph/register_reference.o"
+else
+  for s in "$src"/SPH/*.cpp; do
+    o="$out/obj/sph/$(basename "${s%.cpp}").o"
+    compile "$s" "$o"
+    sph_objs+=("$o")
+  done
+  compile "$here/register_reference.cpp" "$out/obj/sph/register_reference.o" -I"$src/SPH" -DDMP_REF_COMPILED_SPH
+fi
 sph_objs+=("$out/obj/sph/register_reference.o")
 
 plugin_objs=("$out/obj/plugin/plugin.o" "$out/obj/plugin/register_plugin_command.o")

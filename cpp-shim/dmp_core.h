@@ -320,6 +320,8 @@ extern void dmp_shim_input_file(void *input);
 
 extern void dmp_shim_lammps_create(void *lmp);
 
+extern void dmp_shim_atom_constructed(void *atom, void *lmp, int complete);
+
 extern int dmp_shim_register(void *lmp);
 
 /**
@@ -334,6 +336,15 @@ void _ZN9LAMMPS_NS5Input4fileEv(void *input);
  * it keeps the styles available across `clear`.
  */
 void _ZN9LAMMPS_NS6LAMMPS6createEv(void *lmp);
+
+/**
+ * Interpose the two constructors of `LAMMPS_NS::Atom` (complete object and base object,
+ * `Atom::Atom(LAMMPS*)`) when preloaded: `replicate` builds a new Atom whose registry of atom
+ * styles must hold `sph` and `meso` before it re-creates the deck's atom style in it.
+ */
+void _ZN9LAMMPS_NS4AtomC1EPNS_6LAMMPSE(void *atom, void *lmp);
+
+void _ZN9LAMMPS_NS4AtomC2EPNS_6LAMMPSE(void *atom, void *lmp);
 
 /**
  * Make every style of the package available in a LAMMPS instance (a `LAMMPS*`, e.g. the

@@ -1,8 +1,9 @@
 // lammps-dmp: the one registration file of the plugin library. Three ways in:
 //  - lammpsplugin_init (LAMMPS' plugin API; `plugin load`),
-//  - LAMMPS::create() and Input::file() interposed when the library is preloaded into the
-//    stock lmp (bin/lmp-dmp): create() runs at construction and at every `clear`; file() is
-//    the fallback should a LAMMPS build bind create() internally,
+//  - LAMMPS::create(), Input::file() and Atom's constructors interposed when the library is
+//    preloaded into the stock lmp (bin/lmp-dmp) or loaded before liblammps (Python):
+//    create() runs at construction and at every `clear`; file() is the fallback should a
+//    LAMMPS build bind create() internally; a new Atom (`replicate`) gets the atom styles,
 //  - dmp_register(LAMMPS*) for Python and other library users.
 // All three end in the same table of styles.
 #include "atom_vec_sph.h"
@@ -118,10 +119,10 @@ template <class Map, class Creator> void enter(Map *map, const char *kind, const
   n++;
 }
 
-int register_atom_styles(LAMMPS *lmp)
+int register_atom_styles(Atom *atom)
 {
   int n = 0;
-  for (const char *name : atom_styles) enter(lmp->atom->avec_map, "atom_style", name, &create_atom_vec_sph, n);
+  for (const char *name : atom_styles) enter(atom->avec_map, "atom_style", name, &create_atom_vec_sph, n);
   return n;
 }
 
@@ -148,7 +149,7 @@ struct InputPeek : public Input {
 int dmp::register_styles(LAMMPS *lmp)
 {
   start_state_if_fresh(lmp);
-  int n = register_atom_styles(lmp);
+  int n = register_atom_styles(lmp->atom);
   for (const auto &p : pairs) enter(lmp->force->pair_map, "pair_style", p.name, p.create, n);
   for (const auto &b : bonds) enter(lmp->force->bond_map, "bond_style", b.name, b.create, n);
   for (const auto &f : fixes)
@@ -218,7 +219,7 @@ extern "C" void dmp_shim_plugin_init(void *lmp_, void *handle, void *regfunc_)
     (*regfunc)(&p, lmp);
   }
   // the plugin API of this LAMMPS version has no atom styles: enter them directly
-  register_atom_styles(lmp);
+  register_atom_styles(lmp->atom);
   // ...which `plugin unload`/`plugin clear` cannot remove: upstream's plugin command dlcloses
   // the library once its last registered style is unloaded, leaving atom_style sph (and any
   // live AtomVecSPH) pointing into unmapped code. Keep the library loaded for good.
@@ -229,12 +230,13 @@ extern "C" void dmp_shim_plugin_init(void *lmp_, void *handle, void *regfunc_)
 
 namespace {
 typedef void (*MemberFn)(void *);
+typedef void (*ConstructorFn)(void *, void *);
 
 // the definition the preloaded one stands in front of
-MemberFn next_definition(const char *symbol, const char *what)
+template <class Fn = MemberFn> Fn next_definition(const char *symbol, const char *what)
 {
   dlerror();
-  auto fn = (MemberFn) dlsym(RTLD_NEXT, symbol);
+  auto fn = (Fn) dlsym(RTLD_NEXT, symbol);
   if (!fn) {
     const char *why = dlerror();
     fprintf(stderr, "lammps-dmp: cannot find LAMMPS' %s behind the preload: %s\n", what, why ? why : "");
@@ -263,4 +265,16 @@ extern "C" void dmp_shim_lammps_create(void *lmp)
   // fresh registries: what `plugin load` entered before is gone
   forget_plugins(static_cast<LAMMPS *>(lmp));
   register_styles(static_cast<LAMMPS *>(lmp));
+}
+
+// replicate (and LAMMPS::create) construct an Atom, whose registry of atom styles LAMMPS fills
+// with its built-in ones: ours are entered before anyone can look up the deck's atom style
+extern "C" void dmp_shim_atom_constructed(void *atom, void *lmp, int complete)
+{
+  static ConstructorFn next_complete =
+      next_definition<ConstructorFn>("_ZN9LAMMPS_NS4AtomC1EPNS_6LAMMPSE", "Atom::Atom(LAMMPS *)");
+  static ConstructorFn next_base =
+      next_definition<ConstructorFn>("_ZN9LAMMPS_NS4AtomC2EPNS_6LAMMPSE", "Atom::Atom(LAMMPS *)");
+  (complete ? next_complete : next_base)(atom, lmp);
+  register_atom_styles(static_cast<Atom *>(atom));
 }

@@ -947,6 +947,7 @@ extern "C" {
     fn dmp_shim_plugin_init(lmp: *mut c_void, handle: *mut c_void, regfunc: *mut c_void);
     fn dmp_shim_input_file(input: *mut c_void);
     fn dmp_shim_lammps_create(lmp: *mut c_void);
+    fn dmp_shim_atom_constructed(atom: *mut c_void, lmp: *mut c_void, complete: c_int);
     fn dmp_shim_register(lmp: *mut c_void) -> c_int;
 }
 
@@ -972,6 +973,21 @@ pub extern "C" fn dmp_input_file_interposer(input: *mut c_void) {
 pub extern "C" fn dmp_lammps_create_interposer(lmp: *mut c_void) {
     // SAFETY: called by LAMMPS as LAMMPS::create() on a valid LAMMPS*.
     unsafe { dmp_shim_lammps_create(lmp) }
+}
+
+/// Interpose the two constructors of `LAMMPS_NS::Atom` (complete object and base object,
+/// `Atom::Atom(LAMMPS*)`) when preloaded: `replicate` builds a new Atom whose registry of atom
+/// styles must hold `sph` and `meso` before it re-creates the deck's atom style in it.
+#[export_name = "_ZN9LAMMPS_NS4AtomC1EPNS_6LAMMPSE"]
+pub extern "C" fn dmp_atom_complete_ctor_interposer(atom: *mut c_void, lmp: *mut c_void) {
+    // SAFETY: called by LAMMPS as the constructor of the Atom at `atom`, for instance `lmp`.
+    unsafe { dmp_shim_atom_constructed(atom, lmp, 1) }
+}
+
+#[export_name = "_ZN9LAMMPS_NS4AtomC2EPNS_6LAMMPSE"]
+pub extern "C" fn dmp_atom_base_ctor_interposer(atom: *mut c_void, lmp: *mut c_void) {
+    // SAFETY: as above, the base-object constructor.
+    unsafe { dmp_shim_atom_constructed(atom, lmp, 0) }
 }
 
 /// Make every style of the package available in a LAMMPS instance (a `LAMMPS*`, e.g. the

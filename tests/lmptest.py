@@ -34,6 +34,18 @@ def lammps_tree():
     return trees[-1]
 
 
+MONTHS = ["Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov", "Dec"]
+
+
+def lammps_version():
+    """The installed LAMMPS version as YYYYMMDD (20210929 on Debian 12, 20250204 on Debian 13),
+    from src/version.h of its source tree, as build.rs reads it."""
+    with open(os.path.join(lammps_tree(), "src", "version.h")) as fh:
+        date = re.search(r'#define LAMMPS_VERSION "(\d+) (\w+) (\d+)"', fh.read())
+    day, month, year = date.groups()
+    return int(year) * 10000 + (MONTHS.index(month) + 1) * 100 + int(day)
+
+
 def upstream_example(*parts):
     return os.path.join(lammps_tree(), "examples", "PACKAGES", "sph", *parts)
 

@@ -1,8 +1,10 @@
 """A/B tests of every SPH style of lammps-dmp against upstream's SPH package.
 
-The same deck runs through the upstream reference (tests/reference/lmp-ref: stock lmp with
-upstream's SPH styles, built from Debian's source package) and through lammps-dmp
-(bin/lmp-dmp), on the same number of MPI ranks, and the outputs are compared:
+The same deck runs through the upstream reference (tests/reference/lmp-ref: on Debian 12 the
+stock lmp with upstream's SPH styles built from Debian's source package, on Debian 13 the
+stock lmp with its built-in SPH styles; both with the pre-2020 `meso` names added) and through
+lammps-dmp (bin/lmp-dmp, whose styles replace the built-in ones on Debian 13), on the same
+number of MPI ranks, and the outputs are compared:
 
 * per-atom, after setup (`run 0`): x, v, f, drho, desph, rho, e, T of every atom, sorted by
   atom id; each column's worst |ref - dmp| must be below PERATOM_TOL (1e-12) of the column's
@@ -28,7 +30,9 @@ them and the `Analytic` tests check ours against hand-computed values instead:
 2. sph/idealgas calls ev_tally twice per pair (twice the virial whenever LAMMPS tallies it
    per pair: newton off, or per-atom virial), and does not mirror viscosity[j][i] (left
    uninitialized for itype > jtype). So the sph/idealgas decks have one atom type, and
-   `press` is compared only with newton on (where LAMMPS computes the virial as f.r).
+   `press` is compared only with newton on (where LAMMPS computes the virial as f.r). 4 Feb
+   2025 (Debian 13) tallies once: there `press` is compared with newton off too; the
+   viscosity[j][i] defect remains.
 3. sph/lj prints "setting cut[i][j] = ..." from pair_coeff: harmless, ignored.
 
 Further upstream problems found by these tests (see the tests named):
@@ -78,6 +82,10 @@ NSTEPS = 100
 VERBOSE = any(a in ("-v", "--verbose") or re.match(r"^-v+$", a) for a in sys.argv[1:]) or bool(
     os.environ.get("AB_VERBOSE")
 )
+
+# the first LAMMPS version checked whose sph/idealgas tallies the virial once per pair (bug 2's
+# first half mended: 4 Feb 2025, Debian 13; 29 Sep 2021 still tallies twice)
+IDEALGAS_SINGLE_TALLY = 20250204
 
 # our decks run on every (dim, newton, np)
 FULL = [(d, n, p) for d in (2, 3) for n in ("on", "off") for p in (1, 2, 4)]
@@ -165,7 +173,7 @@ def idealgas_deck(dim, newton, density):
     if density == "rhosum":
         styles += ["pair sph/rhosum", "pair hybrid/overlay"]
     skip = {}
-    if newton == "off":
+    if newton == "off" and lmptest.lammps_version() < IDEALGAS_SINGLE_TALLY:
         skip["Press"] = "upstream sph/idealgas tallies the virial twice per pair with newton off"
     return our_deck("idealgas.lmp", styles, skip, dim=dim, newton=newton, density=density)
 

@@ -369,6 +369,39 @@ print(json.dumps({"path": lammps_dmp.library_path(), "ok": lmp.has_style("pair",
 """, env={"DMP_PLUGIN": PLUGIN})
         self.assertEqual(out, {"path": PLUGIN, "ok": True})
 
+    def test_error_raises_where_lammps_has_exceptions(self):
+        """On LAMMPS versions whose errors are C++ exceptions (always since 2023: Debian 13),
+        a lammps-dmp error in a command raises a Python exception that names the style and
+        the argument, and the instance goes on; before (Debian 12) the error ends the process."""
+        r = run_python(PY_PRELUDE + """
+lmp = lammps.lammps(cmdargs=["-log", "none", "-screen", "none"])
+lammps_dmp.load(lmp)
+res = {"exceptions": bool(lmp.has_exceptions)}
+if res["exceptions"]:
+    lmp.command("atom_style sph")
+    try:
+        lmp.command("pair_style sph/taitwater 1.0")
+    except Exception as e:
+        res["raised"] = str(e)
+    lmp.command("pair_style sph/taitwater")
+    res["went_on"] = True
+else:
+    lmp.command("atom_style sph")
+    print(json.dumps(res), flush=True)
+    lmp.command("pair_style sph/taitwater 1.0")
+    res["went_on"] = True
+print(json.dumps(res))
+""")
+        out = json.loads([l for l in r.stdout.splitlines() if l.startswith("{")][-1])
+        if out["exceptions"]:
+            self.assertEqual(r.rc, 0, r.output[-2000:])
+            self.assertIn("pair_style sph/taitwater", out.get("raised", ""), out)
+            self.assertIn("argument", out["raised"] + " " + r.output, out)
+            self.assertTrue(out["went_on"])
+        else:
+            self.assertNotEqual(r.rc, 0, "without exceptions a LAMMPS error ends the process")
+            self.assertNotIn("went_on", out)
+
 
 if __name__ == "__main__":
     unittest.main()

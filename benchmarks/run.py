@@ -369,7 +369,11 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     work = os.path.join(args.out, "work")
     started = {"t0": time.time(), "time": time.strftime("%Y-%m-%d %H:%M:%S"), "load": " ".join(open("/proc/loadavg").read().split()[:3])}
-    commit = subprocess.run(["git", "-C", ROOT, "describe", "--always", "--dirty"], capture_output=True, text=True).stdout.strip() or "unknown"
+    try:
+        commit = subprocess.run(["git", "-C", ROOT, "describe", "--always", "--dirty"], capture_output=True,
+                                text=True).stdout.strip() or "unknown"
+    except OSError:  # no git (a copy of the tree, e.g. in the Debian 13 test root)
+        commit = "unknown"
     results = []
     for case in selected:
         for np in nps:

@@ -218,8 +218,10 @@ extern "C" void dmp_shim_plugin_init(void *lmp_, void *handle, void *regfunc_)
     p.creator.v1 = (lammpsplugin_factory1 *) e.create;
     (*regfunc)(&p, lmp);
   }
-  // the plugin API of this LAMMPS version has no atom styles: enter them directly
+  // the plugin API of this LAMMPS version has no atom styles: enter them directly (LAMMPS'
+  // loader warns of each other built-in style a plugin replaces, not of these)
   register_atom_styles(lmp->atom);
+  report_replaced(lmp);
   // ...which `plugin unload`/`plugin clear` cannot remove: upstream's plugin command dlcloses
   // the library once its last registered style is unloaded, leaving atom_style sph (and any
   // live AtomVecSPH) pointing into unmapped code. Keep the library loaded for good.

@@ -46,6 +46,18 @@ def lammps_version():
     return int(year) * 10000 + (MONTHS.index(month) + 1) * 100 + int(day)
 
 
+_BUILTIN_SPH = []
+
+
+def builtin_sph():
+    """Whether the stock /usr/bin/lmp has LAMMPS' SPH styles built in (Debian 13: then
+    lammps-dmp's styles replace them when it is loaded)."""
+    if not _BUILTIN_SPH:
+        p = subprocess.run([BINARIES["stock"], "-h"], capture_output=True, text=True, stdin=subprocess.DEVNULL)
+        _BUILTIN_SPH.append("sph/taitwater" in p.stdout)
+    return _BUILTIN_SPH[0]
+
+
 def upstream_example(*parts):
     return os.path.join(lammps_tree(), "examples", "PACKAGES", "sph", *parts)
 

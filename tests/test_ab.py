@@ -55,8 +55,10 @@ Further upstream problems found by these tests (see the tests named):
 6. sph/idealgas with two atom types (the shock tubes): bug 2's uninitialized
    viscosity[2][1]; only the state after setup is compared with upstream, the dynamics of
    ours between 1 and 2 ranks.
-7. examples/PACKAGES/sph/shock_tube/shock2d.lmp misspells `compute ... shp/rho/atom`, so it
-   does not run as distributed; the copy fixes the typo.
+7. examples/PACKAGES/sph/shock_tube/shock2d.lmp of 29 Sep 2021 misspells `compute ...
+   shp/rho/atom`, so it does not run as distributed; the copy fixes the typo (mended upstream
+   by 4 Feb 2025). sph_heat_conduction_2d.lmp does not run on 4 Feb 2025 (its 2D box does not
+   straddle z = 0); there the copy centres the box on z = 0.
 
 Run from the repository root:  /usr/bin/python3 -m unittest tests.test_ab -v
 Needs `cargo build --release` and tests/reference/build-reference.sh. With -v, every
@@ -439,9 +441,12 @@ class UpstreamExamples(ABCase):
                 log(f"  {label}: thermo {t[0]:.2e}")
 
     def test_shock2d(self):
-        # the upstream deck misspells the compute style, so it does not run as distributed
+        # 29 Sep 2021's deck misspells the compute style, so it does not run as distributed
+        # (4 Feb 2025's is mended)
+        with open(os.path.join(lmptest.upstream_example("shock_tube"), "shock2d.lmp")) as fh:
+            typo = "shp/rho/atom" in fh.read()
         self.shock("shock2d.lmp", fixes=[(r"shp/rho/atom", "sph/rho/atom",
-                                          "upstream deck typo: compute style 'shp/rho/atom'")])
+                                          "upstream deck typo: compute style 'shp/rho/atom'")] if typo else [])
 
     def test_shock3d(self):
         self.shock("shock3d.lmp")
@@ -463,8 +468,14 @@ class UpstreamExamples(ABCase):
         self.ab_nps(deck, (1, 2, 4))
 
     def test_heat_conduction_2d(self):
+        # the deck's 2D box spans z = 0 to 0.1 lattice spacings; LAMMPS 4 Feb 2025 requires a 2D
+        # box to straddle z = 0 (create_box: ERROR), so there the copy centres it on z = 0
+        fixes = []
+        if lmptest.lammps_version() >= 20250204:
+            fixes = [(r"(region\s+box\s+block\s+0 100 0 10 )0 0\.1", r"\g<1>-0.05 0.05",
+                      "a 2D box must straddle z = 0 on 4 Feb 2025")]
         deck = upstream_deck("heatconduction", "sph_heat_conduction_2d.lmp",
-                             ["pair sph/heatconduction", "fix sph/stationary"] + COMPUTES)
+                             ["pair sph/heatconduction", "fix sph/stationary"] + COMPUTES, fixes=fixes)
         self.ab_nps(deck, (1, 2))
 
     def test_heat_conduction_3d(self):

@@ -16,6 +16,9 @@ Each tests/bad_input/*.deck is one case: a deck fragment led by comment lines
     # log: incomplete <why>     (optional) the known cases whose log.lammps loses its last
     #                            lines (an error->one on a rank other than 0: MPI_Abort kills
     #                            rank 0 before it flushes the log)
+    # lammps-before: YYYYMMDD <why>  (optional) the case is bad input only for LAMMPS versions
+    #                            older than that (a later LAMMPS accepts or rewrites the line
+    #                            itself, <why>); it is skipped, with the reason, on later ones
 
 The deck runs through bin/lmp-dmp with `-var plugin <target/release/libdmpplugin.so>` (so a
 fragment can `plugin load ${plugin}`) and `-var foreign <a plugin built for another LAMMPS
@@ -36,13 +39,13 @@ import unittest
 from concurrent.futures import ThreadPoolExecutor
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from lmptest import OUT, PLUGIN, lammps_tree, parse_thermo, read_dump, read_thermo, run  # noqa: E402
+from lmptest import OUT, PLUGIN, lammps_tree, lammps_version, parse_thermo, read_dump, read_thermo, run  # noqa: E402
 
 CORPUS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "bad_input")
 ERROR_LINE = re.compile(r"^ERROR( on proc \d+)?: ")
 CRASH_SIGNS = ["Segmentation fault", "Aborted", "signal", "core dumped", "panicked",
                "lammps-dmp internal error"]
-HEADER = re.compile(r"^#\s*(what|expect|expect-regex|preamble|np|files|log):\s?(.*)$")
+HEADER = re.compile(r"^#\s*(what|expect|expect-regex|preamble|np|files|log|lammps-before):\s?(.*)$")
 
 
 def parse(path):
@@ -118,6 +121,10 @@ class BadInput(unittest.TestCase):
                     re.compile(f["expect-regex"])
 
     def check(self, path):
+        before = parse(path).get("lammps-before")
+        if before and lammps_version() >= int(before.split()[0]):
+            self.skipTest("LAMMPS %d is not older than %s: %s" % (lammps_version(), before.split()[0],
+                                                                 before.split(None, 1)[1]))
         f, r = results()[path]
         out = r.output
         self.assertGreaterEqual(r.rc, 0, "killed by signal %d:\n%s" % (-r.rc, out[-3000:]))

@@ -190,6 +190,10 @@ M, K, R0, D0 = 1.0, 100.0, 1.0, 0.1
 OMEGA0 = 2.0 * math.sqrt(K / M)  # of the extension s: (m/2) s'' + b s' + 2K s = 0
 T_END = 1.0
 
+# compute reduce of local data: LAMMPS 4 Feb 2025 needs `inputs local`; 29 Sep 2021 has no such
+# keyword (it reduces whatever the compute gives)
+REDUCE_LOCAL = " inputs local" if lmptest.lammps_version() >= 20250204 else ""
+
 TWO_BODY = """\
 # two atoms of mass {m} bonded by kv, across the periodic x boundary, stretched by {d0}, at rest
 units           lj
@@ -207,7 +211,7 @@ comm_modify     vel yes
 fix             1 all nve
 timestep        {dt}
 compute         bl all bond/local dist engpot force
-compute         bond all reduce sum c_bl[1] c_bl[2] c_bl[3]
+compute         bond all reduce sum c_bl[1] c_bl[2] c_bl[3]{reduce_local}
 # atom 1 sits at x1 = 0.5 r, atom 2 at 10 - 0.5 r: x1 - x2 is +r through the boundary
 variable        sdot equal vx[1]-vx[2]
 thermo_style    custom step time c_bond[1] v_sdot pe ke etotal c_bond[2] c_bond[3]
@@ -264,7 +268,7 @@ class TwoBody(unittest.TestCase):
             for dt in (cls.DT, cls.DT / 2):
                 r = R0 + D0
                 deck = TWO_BODY.format(m=M, d0=D0, x1=0.5 * r, x2=10.0 - 0.5 * r, k=K, r0=R0, b=b, dt=dt,
-                                       thermo=THERMO, nsteps=int(round(T_END / dt)))
+                                       thermo=THERMO, nsteps=int(round(T_END / dt)), reduce_local=REDUCE_LOCAL)
                 jobs.append((deck, {}))
         cls.runs = dict(zip([(b, dt) for b in cls.CASES.values() for dt in (cls.DT, cls.DT / 2)], run_all(jobs)))
 
@@ -501,7 +505,8 @@ class PluginRoute(unittest.TestCase):
     def test_plugin_load_gives_the_same_run(self):
         if not os.path.exists(os.path.join(lmptest.TARGET, "reference", "libpluginref.so")):
             self.skipTest("upstream plugin command not built (tests/reference/build-reference.sh)")
-        deck = TWO_BODY.format(m=M, d0=D0, x1=0.55, x2=9.45, k=K, r0=R0, b=20.0, dt=1e-3, thermo=THERMO, nsteps=200)
+        deck = TWO_BODY.format(m=M, d0=D0, x1=0.55, x2=9.45, k=K, r0=R0, b=20.0, dt=1e-3, thermo=THERMO, nsteps=200,
+                               reduce_local=REDUCE_LOCAL)
         r_plugin, r_dmp = run_all([("plugin load %s\nplugin list\n" % lmptest.PLUGIN + deck, dict(binary="pluginref")),
                                    (deck, dict(binary="dmp"))])
         check_ok(self, r_plugin, "plugin load")

@@ -106,7 +106,10 @@ class DebianPackage(unittest.TestCase):
         depends = [d.strip() for d in field("Depends").split(",")]
         lammps = dpkg_version("lammps")
         self.assertIn("lammps (= %s)" % lammps, depends)
-        self.assertIn("liblammps0 (= %s)" % lammps, depends)
+        # the package that holds liblammps.so.0 (liblammps0; Debian 13: liblammps0t64)
+        lib = sh(["dpkg-query", "-S", "/usr/lib/%s/liblammps.so.0" % multiarch()]).stdout.split(":")[0]
+        self.assertIn(lib, ("liblammps0", "liblammps0t64"))
+        self.assertIn("%s (= %s)" % (lib, lammps), depends)
         self.assertEqual(dpkg_version("lammps-dmp"), version)
 
     def test_installed_files(self):

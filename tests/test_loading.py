@@ -17,6 +17,7 @@ import sys
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import lmptest  # noqa: E402
 from lmptest import PLUGIN, run, run_python, read_thermo  # noqa: E402
 
 # 2D Tait water in a periodic box: 256 atoms, 20 steps, thermo every 5 steps at full precision.
@@ -210,14 +211,25 @@ class UpstreamPluginCommand(Checks):
     preload of our library: proves libdmpplugin.so is a genuine LAMMPS plugin."""
 
     def test_styles_unknown_without_load(self):
-        r = run(DECK, binary="pluginref", env=NO_PRELOAD)
-        self.assertFails(r, "Unrecognized atom style 'sph'")
+        # a style only lammps-dmp has; and atom_style sph where the LAMMPS has no SPH built in
+        r = run("atom_style atomic\npair_style sph/nasgliquid\n", binary="pluginref", env=NO_PRELOAD)
+        self.assertFails(r, "Unrecognized pair style 'sph/nasgliquid'")
+        if not lmptest.builtin_sph():
+            r = run(DECK, binary="pluginref", env=NO_PRELOAD)
+            self.assertFails(r, "Unrecognized atom style 'sph'")
 
     def test_load_and_run(self):
         r = run(LOAD + DECK, binary="pluginref", env=NO_PRELOAD)
         self.assertRan(r, reference())
         self.assertIn("Loading plugin: lammps-dmp", r.stdout)
-        self.assertNotIn("WARNING", r.output)
+        warnings = [l for l in r.output.splitlines() if "WARNING" in l]
+        if lmptest.builtin_sph():
+            # upstream's loader says which built-in styles lammps-dmp's replace, and nothing else
+            self.assertTrue(warnings)
+            for w in warnings:
+                self.assertRegex(w, r"Overriding built-in (pair|fix|compute) style sph/", w)
+        else:
+            self.assertEqual(warnings, [])
 
     def test_list(self):
         r = run(LOAD + "plugin list\n", binary="pluginref", env=NO_PRELOAD)
@@ -248,7 +260,8 @@ class UpstreamPluginCommand(Checks):
                 self.assertNotIn("Segmentation fault", r.output)
                 if what == "run":  # upstream deleted the computes in use: compute reduce fails cleanly
                     self.assertThermo(r.thermo(), reference())
-                    self.assertFails(r, "Compute ID for compute reduce does not exist")
+                    # (4 Feb 2025 names the compute: "Compute ID rho for compute reduce ...")
+                    self.assertFails(r, "Compute ID", "for compute reduce does not exist")
                 else:
                     self.assertEqual(r.rc, 0, r.output[-3000:])
 

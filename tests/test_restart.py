@@ -17,7 +17,10 @@ fix stores anything.
 (b) The same continuation from the data file (read_data, `reset_timestep 50`): its thermo
     equals the uninterrupted run's exactly, and its final write_data equals the uninterrupted
     run's final write_data (header line aside). read_data + write_data of atom_style sph gives
-    back the same file.
+    back the same file. On LAMMPS 4 Feb 2025 write_data prints numbers with 16 significant
+    digits (`{:.16}`), one short of what a double needs to read back unchanged: there the data
+    continuation starts from a state rounded in its last bit and must agree to 1e-12, as the
+    restart continuation does, and the final data files to 1e-12 in every number.
 (c) Reading the restart without re-specifying the pair style ends in LAMMPS' error naming the
     style that was not stored ("Must re-specify non-restarted pair style (sph/taitwater) after
     read_restart"); re-specifying the style without its coefficients ends in LAMMPS' "All pair
@@ -96,6 +99,28 @@ def full_runs():
     return _FULL
 
 
+# write_data prints doubles that read back unchanged (17 significant digits) before 4 Feb 2025
+DATA_ROUND_TRIPS = lmptest.lammps_version() < 20250204
+
+
+def data_diff(a, b):
+    """Worst difference of two data files' numbers, relative to max(1, |a|, |b|); the words
+    that are not numbers must be equal (inf where they are not, or the layouts differ)."""
+    wa, wb = a.split(), b.split()
+    if len(wa) != len(wb):
+        return float("inf")
+    worst = 0.0
+    for x, y in zip(wa, wb):
+        if x == y:
+            continue
+        try:
+            fx, fy = float(x), float(y)
+        except ValueError:
+            return float("inf")
+        worst = max(worst, abs(fx - fy) / max(1.0, abs(fx), abs(fy)))
+    return worst
+
+
 class RestartContinuation(unittest.TestCase):
     def check_case(self, case):
         full = full_runs()[case]
@@ -115,14 +140,18 @@ class RestartContinuation(unittest.TestCase):
             d = inv.thermo_diff(ref, got)
             MEASURED[(case, source, np)] = d
             with self.subTest(source=source, np=np):
-                if source == "data":
+                if source == "data" and DATA_ROUND_TRIPS:
                     self.assertEqual(got, ref, "%s: the continuation from the data file differs by %.3g" % (case, d))
                 else:
                     self.assertLess(d, 1e-12, "%s: continuation from %s on %d ranks differs by %.3g" % (case, source, np, d))
         # the data continuation ends in exactly the uninterrupted run's final state (header aside)
         with open(full.path("end.data")) as a, open(runs[2].path("again.data")) as b:
             ra, rb = a.read().split("\n", 1)[1], b.read().split("\n", 1)[1]
-        self.assertEqual(ra, rb, "%s: the data continuation ends elsewhere than the uninterrupted run" % case)
+        if DATA_ROUND_TRIPS:
+            self.assertEqual(ra, rb, "%s: the data continuation ends elsewhere than the uninterrupted run" % case)
+        else:
+            self.assertLess(data_diff(ra, rb), 1e-12, "%s: the data continuation ends elsewhere than the "
+                            "uninterrupted run" % case)
 
 
 def _make(case):

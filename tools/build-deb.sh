@@ -16,7 +16,7 @@
 #   /usr/share/doc/lammps-dmp/                             README.md, doc/ (one page per style),
 #                                                          examples/, copyright
 # The plugin is compiled against the src/ tree of the installed lammps, so the package depends
-# on exactly that version of lammps and liblammps0. Needs only Debian packages: dpkg-dev
+# on exactly that version of lammps and its library package (liblammps0, liblammps0t64). Needs only Debian packages: dpkg-dev
 # (dpkg-shlibdeps, dpkg-architecture), binutils, gzip (tools/setup.sh installs them).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -38,11 +38,14 @@ version=$(sed -n 's/^version *= *"\([^"]*\)".*/\1/p' Cargo.toml | head -n1)
 arch=$(dpkg-architecture -qDEB_HOST_ARCH)
 multiarch=$(dpkg-architecture -qDEB_HOST_MULTIARCH)
 lammps_version=$(dpkg-query -W -f='${Version}' lammps 2>/dev/null) || die "Debian package lammps is not installed"
-liblammps_version=$(dpkg-query -W -f='${Version}' liblammps0 2>/dev/null) || die "Debian package liblammps0 is not installed"
-[ "$lammps_version" = "$liblammps_version" ] || die "lammps ($lammps_version) and liblammps0 ($liblammps_version) differ"
+# the library package's name has changed between releases (liblammps0, Debian 13's liblammps0t64)
+liblammps_pkg=$(dpkg-query -S "/usr/lib/$multiarch/liblammps.so.0" 2>/dev/null | cut -d: -f1 | head -n1)
+[ -n "$liblammps_pkg" ] || die "no installed Debian package holds /usr/lib/$multiarch/liblammps.so.0"
+liblammps_version=$(dpkg-query -W -f='${Version}' "$liblammps_pkg" 2>/dev/null) || die "Debian package $liblammps_pkg is not installed"
+[ "$lammps_version" = "$liblammps_version" ] || die "lammps ($lammps_version) and $liblammps_pkg ($liblammps_version) differ"
 
 plugdir=usr/lib/$multiarch/lammps/plugins
-python_installed=$(sed -n 's/^INSTALLED = "\(.*\)"$/\1/p' python/lammps_dmp/__init__.py)
+python_installed=$(cd python && /usr/bin/python3 -c 'import lammps_dmp; print(lammps_dmp.INSTALLED)')
 [ "$python_installed" = "/$plugdir/libdmpplugin.so" ] \
   || die "python/lammps_dmp/__init__.py looks for the installed plugin at '$python_installed', the package puts it at /$plugdir/libdmpplugin.so"
 
@@ -123,8 +126,8 @@ rm -rf "$shl" && mkdir -p "$shl/debian"
 printf 'Source: lammps-dmp\n\nPackage: lammps-dmp\nArchitecture: any\n' > "$shl/debian/control"
 shlibs=$(cd "$shl" && dpkg-shlibdeps -O "$root/$stage/$plugdir/libdmpplugin.so" 2>/dev/null | sed -n 's/^shlibs:Depends=//p')
 [ -n "$shlibs" ] || die "dpkg-shlibdeps found no dependencies of the plugin"
-depends=$(echo "$shlibs" | tr ',' '\n' | sed 's/^ *//' | grep -v '^liblammps0\b' | paste -sd, | sed 's/,/, /g')
-depends="lammps (= $lammps_version), liblammps0 (= $lammps_version), $depends"
+depends=$(echo "$shlibs" | tr ',' '\n' | sed 's/^ *//' | grep -v "^$liblammps_pkg\b" | paste -sd, | sed 's/,/, /g')
+depends="lammps (= $lammps_version), $liblammps_pkg (= $lammps_version), $depends"
 
 installed_size=$(du -sk --exclude=DEBIAN "$stage" | cut -f1)
 cat > "$stage/DEBIAN/control" <<EOF

@@ -340,7 +340,7 @@ class ABCase(unittest.TestCase):
         return worst
 
     def compare_thermo(self, label, a_run, b_run, styles, kind="thermo", skip=None, first_block_only=False,
-                       names=("ref", "dmp")):
+                       names=("ref", "dmp"), tol=THERMO_TOL):
         """Every thermo column of two runs (all blocks, or only the first one) to THERMO_TOL
         relative, with the floor of `thermo_column_diff`; columns in `skip` are left out."""
         na, nb = names
@@ -370,10 +370,10 @@ class ABCase(unittest.TestCase):
             diffs.append((d, name, f"step {int(st[k])}: {na} {ca[k]!r} {nb} {cb[k]!r}"))
         worst = max(diffs, key=lambda t: t[0])
         record(styles, kind, worst[0], f"{label}: thermo {worst[1]} at {worst[2]}")
-        bad = [t for t in diffs if not t[0] < THERMO_TOL]
+        bad = [t for t in diffs if not t[0] < tol]
         if bad:
             self.fail(f"{label}: " + "; ".join(
-                f"thermo column {c}: worst relative difference {d:.3e} (tolerance {THERMO_TOL:g}) at {w}"
+                f"thermo column {c}: worst relative difference {d:.3e} (tolerance {tol:g}) at {w}"
                 for d, c, w in bad))
         return worst
 
@@ -405,6 +405,20 @@ class ABCase(unittest.TestCase):
 # --------------------------------------------------------------------------------------------
 # upstream's example decks
 
+# the longer comparison of upstream's examples (the Debian 13 issue's "a few hundred steps")
+LONG_STEPS = 300
+LONG_THERMO_TOL = 1e-8
+
+
+def heat_conduction_2d_fixes():
+    """The deck's 2D box spans z = 0 to 0.1 lattice spacings; LAMMPS 4 Feb 2025 requires a 2D
+    box to straddle z = 0 (create_box: ERROR), so there the copy centres it on z = 0."""
+    if lmptest.lammps_version() < 20250204:
+        return []
+    return [(r"(region\s+box\s+block\s+0 100 0 10 )0 0\.1", r"\g<1>-0.05 0.05",
+             "a 2D box must straddle z = 0 on 4 Feb 2025")]
+
+
 
 class UpstreamExamples(ABCase):
     def ab_nps(self, deck, nps):
@@ -412,11 +426,33 @@ class UpstreamExamples(ABCase):
             with self.subTest(deck=deck.label(np)):
                 self.ab(deck, np)
 
+    WATER_COLLAPSE_STYLES = ["pair sph/rhosum", "pair sph/taitwater", "pair hybrid/overlay", "fix sph",
+                             "fix sph/stationary", "read_data (atom_style sph)"] + COMPUTES
+    HEAT_STYLES = ["pair sph/heatconduction", "fix sph/stationary"] + COMPUTES
+
     def test_water_collapse(self):
-        deck = upstream_deck("water_collapse", "water_collapse.lmp",
-                             ["pair sph/rhosum", "pair sph/taitwater", "pair hybrid/overlay", "fix sph",
-                              "fix sph/stationary", "read_data (atom_style sph)"] + COMPUTES)
+        deck = upstream_deck("water_collapse", "water_collapse.lmp", self.WATER_COLLAPSE_STYLES)
         self.ab_nps(deck, (1, 2, 4))
+
+    def test_few_hundred_steps(self):
+        """water_collapse and both heat-conduction examples over LONG_STEPS steps on 1 and 2
+        ranks: the thermo of lammps-dmp and of the reference agree to LONG_THERMO_TOL."""
+        decks = [upstream_deck("water_collapse", "water_collapse.lmp", self.WATER_COLLAPSE_STYLES),
+                 upstream_deck("heatconduction", "sph_heat_conduction_2d.lmp", self.HEAT_STYLES,
+                               fixes=heat_conduction_2d_fixes()),
+                 upstream_deck("heatconduction", "sph_heat_conduction_3d.lmp", self.HEAT_STYLES)]
+        for deck in decks:
+            self.assertIn(f"variable abnsteps index {NSTEPS}\n", deck.text)
+            deck.text = deck.text.replace(f"variable abnsteps index {NSTEPS}\n", f"variable abnsteps index {LONG_STEPS}\n")
+            for np in (1, 2):
+                with self.subTest(deck=deck.label(np)):
+                    t0 = time.time()
+                    ref, dmp = self.run_both(deck, np)
+                    steps = [row[0] for _, rows in thermo_blocks(dmp.stdout) for row in rows]
+                    self.assertGreaterEqual(max(steps) - min(steps), LONG_STEPS)
+                    worst = self.compare_thermo(deck.label(np), ref, dmp, deck.styles, f"thermo {LONG_STEPS} steps",
+                                                tol=LONG_THERMO_TOL)
+                    log(f"  {deck.label(np)}: thermo over {LONG_STEPS} steps {worst[0]:.2e} ({time.time() - t0:.1f} s)")
 
     SHOCK_STYLES = ["pair sph/rhosum", "pair sph/idealgas", "pair hybrid/overlay", "fix sph"] + COMPUTES
     SHOCK_WHY = ("upstream sph/idealgas reads viscosity[2][1], never set (uninitialized), in this "
@@ -468,14 +504,8 @@ class UpstreamExamples(ABCase):
         self.ab_nps(deck, (1, 2, 4))
 
     def test_heat_conduction_2d(self):
-        # the deck's 2D box spans z = 0 to 0.1 lattice spacings; LAMMPS 4 Feb 2025 requires a 2D
-        # box to straddle z = 0 (create_box: ERROR), so there the copy centres it on z = 0
-        fixes = []
-        if lmptest.lammps_version() >= 20250204:
-            fixes = [(r"(region\s+box\s+block\s+0 100 0 10 )0 0\.1", r"\g<1>-0.05 0.05",
-                      "a 2D box must straddle z = 0 on 4 Feb 2025")]
-        deck = upstream_deck("heatconduction", "sph_heat_conduction_2d.lmp",
-                             ["pair sph/heatconduction", "fix sph/stationary"] + COMPUTES, fixes=fixes)
+        deck = upstream_deck("heatconduction", "sph_heat_conduction_2d.lmp", self.HEAT_STYLES,
+                             fixes=heat_conduction_2d_fixes())
         self.ab_nps(deck, (1, 2))
 
     def test_heat_conduction_3d(self):

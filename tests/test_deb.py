@@ -165,8 +165,9 @@ class DebianPackage(unittest.TestCase):
             "lmp = lammps.lammps(cmdargs=['-log', 'none', '-screen', 'none'])\n"
             "lammps_dmp.load(lmp)\n"
             "lmp.file(%r)\n"
-            "rho = lmp.numpy.extract_atom('rho')\n"
-            "esph = lmp.numpy.extract_atom('esph')\n"
+            "n = lmp.extract_setting('nlocal')  # (4 Feb 2025 appends the ghosts)\n"
+            "rho = lmp.numpy.extract_atom('rho')[:n]\n"
+            "esph = lmp.numpy.extract_atom('esph')[:n]\n"
             "print('SUMS %%.15g %%.15g %%d' %% (rho.sum(), esph.sum(), len(rho)))\n"
             "lmp.close()\n" % DECK)
         p = sh([PYTHON, "-c", code], cwd=cwd, env=clean_env())

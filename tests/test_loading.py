@@ -227,7 +227,7 @@ class UpstreamPluginCommand(Checks):
             # upstream's loader says which built-in styles lammps-dmp's replace, and nothing else
             self.assertTrue(warnings)
             for w in warnings:
-                self.assertRegex(w, r"Overriding built-in (pair|fix|compute) style sph/", w)
+                self.assertRegex(w, r"Overriding built-in (pair|fix|compute) style sph(/\S+)? from plugin", w)
         else:
             self.assertEqual(warnings, [])
 

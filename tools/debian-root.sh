@@ -29,13 +29,13 @@ need_host_tools() {
   fi
 }
 
-# run CMD inside ROOT as root, with the host's network name service and this checkout's
-# environment variables that matter for the tests
+# run CMD inside ROOT as root, with the host's name service and a clean environment (nothing
+# of the host's build settings: CARGO_TARGET_DIR, DMP_PLUGIN, ... would point outside the root)
 run_in() {
   local root=$1; shift
   bwrap --bind "$root" / --proc /proc --dev /dev --ro-bind /sys /sys \
     --perms 1777 --tmpfs /tmp --ro-bind /etc/resolv.conf /etc/resolv.conf \
-    --unshare-pid --die-with-parent \
+    --unshare-pid --die-with-parent --clearenv \
     --setenv PATH /usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
     --setenv HOME /root --setenv DEBIAN_FRONTEND noninteractive --setenv LANG C.UTF-8 \
     "$@"

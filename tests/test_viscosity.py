@@ -223,6 +223,46 @@ class ConstantLawAB(test_ab.ABCase):
                 self.assertEqual(first_ref["fx"], first_dmp["fx"], "bit for bit")
 
 
+ISOTHERMAL_DECK = """
+dimension       2
+atom_style      sph
+boundary        p p p
+lattice         sq 1.0
+region          box block 0 12 0 12 -0.5 0.5
+create_box      1 box
+create_atoms    1 box
+mass            * 1.0
+set             group all sph/rho 1.0
+displace_atoms  all random 0.05 0.05 0.0 4417 units lattice
+velocity        all create 0.05 9931 dist gaussian loop geom
+{law}
+pair_style      sph/taitwater/morris
+pair_coeff      * * 1.0 1.0 {pair_visc} 1.8
+fix             1 all sph
+fix             2 all enforce2d
+timestep        0.005
+thermo          10
+thermo_style    custom step ke pe press
+thermo_modify   format float %.17g norm no
+run             50
+"""
+
+
+class ConstantLawWithoutTemperature(unittest.TestCase):
+    """`viscosity Constant A` reads no temperature: an isothermal liquid at esph = 0 (cv = 1,
+    so T = 0) runs, and gives the thermo of the pair_coeff viscosity A (the Morris form takes
+    mu itself), while the pair_coeff viscosity the law replaces is different."""
+
+    def test_constant_law_at_zero_energy_equals_pair_viscosity(self):
+        a = 2.0e-2
+        law = run_ok(self, ISOTHERMAL_DECK.format(law="viscosity constant %r" % a, pair_visc=5.0e-3), label="law")
+        plain = run_ok(self, ISOTHERMAL_DECK.format(law="", pair_visc=a), label="plain")
+        other = run_ok(self, ISOTHERMAL_DECK.format(law="", pair_visc=5.0e-3), label="other")
+        self.assertEqual(len(law.thermo()), 6)
+        self.assertEqual(law.thermo(), plain.thermo())
+        self.assertNotEqual(law.thermo(), other.thermo())
+
+
 WALL_DECK = """
 dimension       2
 atom_style      sph

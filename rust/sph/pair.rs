@@ -546,7 +546,8 @@ impl SphPair {
             let t = esph[k] / cv[k];
             let mu = law.mu(t);
             let a = if monaghan { mu / (state[k][1] * rho[k]) } else { mu };
-            let good = cv[k] > 0.0 && cv[k].is_finite() && t > 0.0 && t.is_finite() && mu >= 0.0 && mu.is_finite() && a.is_finite();
+            let has_t = !law.reads_temperature() || (cv[k] > 0.0 && cv[k].is_finite() && t > 0.0 && t.is_finite());
+            let good = has_t && mu >= 0.0 && mu.is_finite() && a.is_finite();
             ok &= good | (k >= nlocal);
             // a ghost that fails gets NaN: its owner reports it
             out[k] = if good { a } else { f64::NAN };

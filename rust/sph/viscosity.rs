@@ -44,6 +44,13 @@ impl ViscosityModel {
         }
     }
 
+    /// Whether μ depends on T: only such laws need a temperature T = esph/cv > 0 (`Constant`
+    /// holds for atoms of any esph and cv, e.g. an isothermal liquid at esph = 0).
+    #[inline]
+    pub fn reads_temperature(&self) -> bool {
+        !matches!(self, ViscosityModel::Constant { .. })
+    }
+
     /// The paper's name of the model.
     pub fn name(&self) -> &'static str {
         let k = match self {
@@ -199,9 +206,14 @@ pub enum ViscosityFault {
     Viscosity(f64),
 }
 
-/// μ of one atom with energy `esph` and heat capacity `cv` (T = esph/cv), or why not.
+/// μ of one atom with energy `esph` and heat capacity `cv` (T = esph/cv), or why not. A law
+/// that does not read T (`Constant`) asks nothing of esph and cv.
 #[inline]
 pub fn atom_viscosity(model: &ViscosityModel, esph: f64, cv: f64) -> std::result::Result<f64, ViscosityFault> {
+    if !model.reads_temperature() {
+        let mu = model.mu(f64::NAN);
+        return if mu >= 0.0 && mu.is_finite() { Ok(mu) } else { Err(ViscosityFault::Viscosity(mu)) };
+    }
     if !(cv > 0.0 && cv.is_finite()) {
         return Err(ViscosityFault::HeatCapacity);
     }

@@ -653,6 +653,21 @@ fn morris_constant_law_equals_the_pair_viscosity() {
     }
 }
 
+/// `viscosity constant A` reads no temperature: at esph = 0 (T = 0) it still is the pair
+/// viscosity A (an isothermal Tait liquid).
+#[test]
+fn constant_law_at_zero_energy_equals_the_pair_viscosity() {
+    for three_d in [false, true] {
+        let mut c = Cloud::random(50, three_d, 23, 2);
+        c.esph.iter_mut().for_each(|e| *e = 0.0);
+        let mut plain = style(PairKind::TaitWaterMorris, 2, &[&["*", "*", "1.0", "3.0", "0.07", "0.4"]], &[]);
+        let mut law = with_laws(PairKind::TaitWaterMorris, 2, &[&["*", "*", "1.0", "3.0", "0.5", "0.4"]], &["constant 0.07"]);
+        let (a, b) = (eval(&mut plain, &c, &c.half_list(), three_d), eval(&mut law, &c, &c.half_list(), three_d));
+        assert_eq!(a.f, b.f);
+        assert_eq!(a.desph, b.desph);
+    }
+}
+
 /// Monaghan form with per-atom μ: α_ij = (4/h)(μ_i/(c_i ρ_i) + μ_j/(c_j ρ_j)) (paper Eq. 13, 19).
 #[test]
 fn monaghan_per_atom_alpha_equals_the_closed_form() {

@@ -119,3 +119,14 @@ fn per_atom_compute_gives_zero_outside_group_or_law() {
     let e = viscosity_atom(&per_type, &[1], 1, &[1], &[-5.0], &[1.0], &[42], &mut out[..1]).unwrap_err().to_string();
     assert!(e.contains("compute sph/viscosity/atom: atom 42"), "{e}");
 }
+
+#[test]
+fn constant_law_needs_no_temperature() {
+    let m = ViscosityModel::Constant { a: 1.0e-3 };
+    assert!(!m.reads_temperature());
+    // an isothermal liquid at esph = 0, and atoms whose cv is 0 or whose T is negative
+    for (esph, cv) in [(0.0, 1.0), (0.0, 0.0), (-3.0, 1.0), (1.0, f64::NAN)] {
+        assert_eq!(atom_viscosity(&m, esph, cv).ok(), Some(1.0e-3), "esph {esph} cv {cv}");
+    }
+    assert!(ViscosityModel::Arrhenius { c1: 1.0, c2: 1.0 }.reads_temperature());
+}

@@ -6,12 +6,14 @@
 #include "dmp_shim.h"
 #include "lammps_compat.h"
 #include "fix_sph_fullstationary.h"
+#include "pair_sph_heatgasliquid.h"
 
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
 #include "force.h"
+#include "pair_hybrid.h"
 #include "update.h"
 
 #include <algorithm>
@@ -19,7 +21,16 @@
 using namespace LAMMPS_NS;
 using namespace dmp;
 
-PairSPHRhoSum::PairSPHRhoSum(LAMMPS *lmp) : PairSPH(lmp, RHOSUM, "pair_style sph/rhosum"), frozen(0)
+namespace {
+// the sub-styles of pair_style hybrid (and hybrid/overlay), in the order hybrid computes them
+struct HybridPeek : public PairHybrid {
+  static int count(PairHybrid *h) { return static_cast<HybridPeek *>(h)->nstyles; }
+  static Pair *style(PairHybrid *h, int k) { return static_cast<HybridPeek *>(h)->styles[k]; }
+  static const char *keyword(PairHybrid *h, int k) { return static_cast<HybridPeek *>(h)->keywords[k]; }
+};
+}    // namespace
+
+PairSPHRhoSum::PairSPHRhoSum(LAMMPS *lmp) : PairSPH(lmp, RHOSUM, "pair_style sph/rhosum"), frozen(0), warned_order(false)
 {
   comm_forward = 1;
   comm_reverse = 1;
@@ -33,6 +44,28 @@ void PairSPHRhoSum::init_style()
   check(dmp_pair_init(core, nullptr, &err), err);
   frozen = fullstationary_groupbits(lmp);
   compat::request_neighbor_list(this, neighbor, instance_me);
+  warn_if_listed_late();
+}
+
+// pair_style hybrid computes its sub-styles in the order they are listed: an SPH style listed
+// before sph/rhosum reads the densities of the previous step. Say so, once.
+void PairSPHRhoSum::warn_if_listed_late()
+{
+  auto *hybrid = dynamic_cast<PairHybrid *>(force->pair);
+  if (!hybrid || warned_order || comm->me != 0) return;
+  for (int k = 0; k < HybridPeek::count(hybrid); k++) {
+    Pair *p = HybridPeek::style(hybrid, k);
+    if (p == this) return;
+    bool reads_rho = (dynamic_cast<PairSPH *>(p) && !dynamic_cast<PairSPHRhoSum *>(p)) ||
+        dynamic_cast<PairSPHHeatGasLiquid *>(p);
+    if (!reads_rho) continue;
+    std::string other = HybridPeek::keyword(hybrid, k);
+    error->warning(FLERR, std::string(name) + " is listed after " + other + " in pair_style " + force->pair_style +
+                              ", which computes its sub-styles in order: " + other +
+                              " uses the densities of the previous step; list sph/rhosum first");
+    warned_order = true;
+    return;
+  }
 }
 
 void PairSPHRhoSum::compute(int eflag, int vflag)

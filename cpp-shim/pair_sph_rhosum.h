@@ -18,6 +18,8 @@ class PairSPHRhoSum : public PairSPH {
 
  private:
   int frozen;    // groups of fix sph/fullstationary: their density is kept
+  bool warned_order;
+  void warn_if_listed_late();
 };
 
 }    // namespace dmp

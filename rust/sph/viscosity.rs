@@ -76,6 +76,18 @@ impl ViscosityModel {
         };
         let (full, _, params) = MODELS[k];
         if words.len() - 1 != params.len() {
+            // a word that is no number is likely a misspelt keyword: name it
+            if let Some(p) = words.iter().skip(1).position(|w| w.parse::<f64>().is_err()) {
+                return Err(a.error(format!(
+                    "unknown word '{}' (argument {}): {full} takes {} parameter{} ({}), optionally followed by \
+                     'type Irange'",
+                    words[p + 1],
+                    p + 2,
+                    params.len(),
+                    if params.len() == 1 { "" } else { "s" },
+                    params.join(" ")
+                )));
+            }
             return Err(a.error(format!(
                 "{full} expects {} parameter{} ({}), got {}",
                 params.len(),

@@ -89,6 +89,11 @@ fn bad_commands_say_what_was_expected() {
     assert!(e.contains("'type' must be followed by exactly one type range"), "{e}");
     let e = err("none 3", 2);
     assert!(e.contains("none takes no parameters"), "{e}");
+    // a misspelt keyword is named, not counted as a parameter
+    let e = err("arrhenius 1.83e-4 1879.9 types 1", 2);
+    assert!(e.contains("unknown word 'types' (argument 4): Arrhenius takes 2 parameters (C1 C2)"), "{e}");
+    let e = err("constant 1e-3 tpye 1", 2);
+    assert!(e.contains("unknown word 'tpye' (argument 3)"), "{e}");
     let e = rules(&[""], 2).unwrap_err().to_string();
     assert!(e.contains("expects a model"), "{e}");
 }

@@ -4,10 +4,13 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
+#include "force.h"
 #include "lammps.h"
 #include "neigh_list.h"
+#include "update.h"
 
 #include <climits>
+#include <cstdio>
 #include <cstring>
 #include <mpi.h>
 #include <string>
@@ -80,6 +83,18 @@ void require_sph_atom_style(LAMMPS *lmp, const char *style, bool need_vest, bool
   if (!missing.empty())
     lmp->error->all(FLERR, std::string(style) + " requires atom_style sph (or hybrid with sph): " +
                                "the atom style has no" + missing);
+}
+
+void require_mass_length_time_units(LAMMPS *lmp, const char *style)
+{
+  Force *force = lmp->force;
+  if (force->ftm2v == 1.0 && force->mvv2e == 1.0) return;
+  char factors[128];
+  snprintf(factors, sizeof factors, "ftm2v = %.9g, mvv2e = %.9g", force->ftm2v, force->mvv2e);
+  lmp->error->all(FLERR, std::string(style) + ": units " + lmp->update->unit_style +
+                             " is not supported: the SPH pressure forces and energy rates are in mass-length-time "
+                             "units, LAMMPS' force and energy units only where its conversions are 1 (here " +
+                             factors + "); use units lj, si, cgs, micro or nano");
 }
 
 void error_all_if_any(LAMMPS *lmp, bool ok, const DmpError &err)

@@ -27,6 +27,10 @@ int register_styles(LAMMPS_NS::LAMMPS *lmp);
 // Names the style when the atom style lacks SPH fields (rho, esph, ...).
 void require_sph_atom_style(LAMMPS_NS::LAMMPS *lmp, const char *style, bool need_vest, bool need_cv);
 
+// Names the style and the unit system when LAMMPS' force and energy conversions are not 1
+// (units real, metal, electron): the SPH pressure forces are in mass-length-time units.
+void require_mass_length_time_units(LAMMPS_NS::LAMMPS *lmp, const char *style);
+
 // Collective end of a per-atom check that every rank made (ok: this rank found nothing):
 // returns when every rank is ok; otherwise every rank calls error->all with the message of
 // the lowest rank that failed. Unlike error->one on one rank (MPI_Abort, which kills rank 0

@@ -68,6 +68,7 @@ void PairSPH::init_style()
 {
   bool heat = (kind == HEATCONDUCTION);
   require_sph_atom_style(lmp, name, !heat, kind == LJ);
+  if (!heat) require_mass_length_time_units(lmp, name);
   if (!atom->mass) error->all(FLERR, std::string(name) + " requires per-type masses");
   DmpError err;
   check(dmp_pair_init(core, viscosity_rules(lmp), &err), err);

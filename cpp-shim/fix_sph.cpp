@@ -8,9 +8,12 @@
 #include "comm.h"
 #include "error.h"
 #include "force.h"
+#include "modify.h"
 #include "update.h"
 
+#include <mpi.h>
 #include <string>
+#include <vector>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -19,7 +22,7 @@ using namespace dmp;
 enum { SETUP = 0, INITIAL = 1, FINAL = 2, STATIONARY_HALF = 3, CHECK_MOVING = 8, CHECK_STATIONARY = 9 };
 
 FixSPH::FixSPH(LAMMPS *lmp, int narg, char **arg, bool stationary_) :
-    Fix(lmp, narg, arg), stationary(stationary_), dtv(0.0), dtf(0.0)
+    Fix(lmp, narg, arg), stationary(stationary_), warned_twice(false), dtv(0.0), dtf(0.0)
 {
   std::string label = std::string("fix ") + arg[2];
   if (narg != 3)
@@ -40,6 +43,33 @@ int FixSPH::setmask()
 void FixSPH::init()
 {
   reset_dt();
+  warn_integrated_twice();
+}
+
+// fix sph and fix sph/stationary both advance rho and esph: an atom in the groups of two of them
+// advances twice a step. LAMMPS' own check counts only fixes that move atoms (time_integrate),
+// which sph/stationary does not; the first of the package's integrators checks every pair, once.
+void FixSPH::warn_integrated_twice()
+{
+  std::vector<FixSPH *> all;
+  for (int k = 0; k < modify->nfix; k++)
+    if (auto *f = dynamic_cast<FixSPH *>(modify->fix[k])) all.push_back(f);
+  if (all.empty() || all[0] != this || warned_twice) return;
+  int *mask = atom->mask;
+  for (size_t a = 0; a < all.size(); a++)
+    for (size_t b = a + 1; b < all.size(); b++) {
+      int mine = 0, total = 0;
+      for (int i = 0; i < atom->nlocal; i++)
+        if ((mask[i] & all[a]->groupbit) && (mask[i] & all[b]->groupbit)) mine++;
+      MPI_Allreduce(&mine, &total, 1, MPI_INT, MPI_SUM, world);
+      if (!total) continue;
+      warned_twice = true;
+      if (comm->me == 0)
+        error->warning(FLERR, std::string("fix ") + all[b]->id + " (" + all[b]->style + ") and fix " + all[a]->id +
+                                  " (" + all[a]->style + ") both integrate rho and esph: " + std::to_string(total) +
+                                  " atoms are in both groups, so their rho and esph advance twice per step; "
+                                  "give one of the fixes a group without them");
+    }
 }
 
 void FixSPH::reset_dt()

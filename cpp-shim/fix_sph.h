@@ -22,8 +22,10 @@ class FixSPH : public LAMMPS_NS::Fix {
 
  private:
   bool stationary;
+  bool warned_twice;
   double dtv, dtf;
   void stage(int which);
+  void warn_integrated_twice();
 };
 
 LAMMPS_NS::Fix *create_fix_sph(LAMMPS_NS::LAMMPS *lmp, int narg, char **arg);

@@ -65,5 +65,31 @@ run             2
         self.assertEqual([l for l in warnings(r) if "sph/rhosum" in l], [])
 
 
+
+class DoubleIntegration(unittest.TestCase):
+    DECK = BOX_2D + """
+region          lower block INF INF INF 1.5 INF INF
+group           wall region lower
+group           fluid subtract all wall
+pair_style      sph/taitwater
+pair_coeff      * * 1.0 1.0 0.1 1.5
+fix             1 {moving} sph
+fix             2 wall sph/stationary
+fix             3 all enforce2d
+timestep        0.01
+run             2
+run             2
+"""
+
+    def test_walls_in_fix_sph_and_fix_sph_stationary_are_named_once(self):
+        for np in (1, 2):
+            r = run_ok(self, self.DECK.format(moving="all"), "twice-np%d" % np, np=np)
+            w = [l for l in warnings(r) if "both integrate rho and esph" in l]
+            self.assertEqual(len(w), 1, warnings(r))
+            # the wall is the two lowest rows of the 8 x 8 lattice: 16 atoms
+            self.assertIn("fix 2 (sph/stationary) and fix 1 (sph) both integrate rho and esph: 16 atoms", w[0])
+        r = run_ok(self, self.DECK.format(moving="fluid"), "once")
+        self.assertEqual([l for l in warnings(r) if "integrate" in l], [])
+
 if __name__ == "__main__":
     unittest.main()

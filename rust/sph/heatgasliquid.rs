@@ -19,8 +19,8 @@ use crate::args::{parse_type_range, Args, Bound, Result, UserError};
 /// How the style names itself in error messages.
 pub const STYLE: &str = "pair_style sph/heatgasliquid";
 
-const SYNTAX: &str =
-    "liquid Ltypes kappa_l T_l0 E_l0 Cp_l gas Gtypes kappa_g [gamma g] [molar_mass M] [R R] [mean arithmetic|harmonic]";
+const SYNTAX: &str = "[liquid Ltypes kappa_l T_l0 E_l0 Cp_l] [gas Gtypes kappa_g] [gamma g] [molar_mass M] [R R] \
+     [mean arithmetic|harmonic], with at least one phase";
 
 /// The paper's ideal gas: γ = 1.4, water's molar mass 18 kg/kmol, R = 8314.33 J/(kmol K).
 pub const DEFAULT_GAMMA: f64 = 1.4;
@@ -127,15 +127,32 @@ impl Gas {
     }
 }
 
-/// Everything `pair_style` sets.
+/// A phase's type range as written (resolved once the number of atom types is known) and its
+/// position among the `pair_style` arguments (1-based, for messages).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TypeRange {
+    pub text: String,
+    pub position: usize,
+}
+
+/// Everything `pair_style` sets. A scene may have one phase alone: a liquid-only or gas-only
+/// style does not invent the other.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Settings {
-    pub liquid: Liquid,
-    pub gas: Gas,
+    pub liquid: Option<Liquid>,
+    pub gas: Option<Gas>,
     pub mean: MeanKind,
-    /// the type ranges as written (resolved once the number of atom types is known)
-    pub ltypes: String,
-    pub gtypes: String,
+    pub ltypes: Option<TypeRange>,
+    pub gtypes: Option<TypeRange>,
+}
+
+impl Settings {
+    fn ranges(&self) -> (&str, &str) {
+        fn text(r: &Option<TypeRange>) -> &str {
+            r.as_ref().map_or("none", |r| r.text.as_str())
+        }
+        (text(&self.ltypes), text(&self.gtypes))
+    }
 }
 
 /// Type-pair cutoffs (as the SPH loops use them) and per-type conductivities.
@@ -218,15 +235,6 @@ impl Default for HeatGasLiquid {
     }
 }
 
-fn must_be_word(a: &Args, k: usize, word: &str) -> Result<()> {
-    let w = a.words.get(k).copied().unwrap_or("");
-    if w == word {
-        Ok(())
-    } else {
-        Err(a.error(format!("{} argument {} must be the keyword '{word}', got '{w}'", a.command, k + 1)))
-    }
-}
-
 impl HeatGasLiquid {
     pub fn new() -> Self {
         HeatGasLiquid {
@@ -279,12 +287,10 @@ impl HeatGasLiquid {
     }
 
     fn neither_phase(&self, t: usize, what: &str) -> UserError {
-        let s = self.settings.as_ref();
+        let (l, g) = self.settings.as_ref().map_or(("?", "?"), |s| s.ranges());
         UserError(format!(
-            "{STYLE}: {what} type {t}, which is in neither phase (liquid types {}, gas types {}); \
-             every type the style acts on must be liquid or gas",
-            s.map_or("?", |s| s.ltypes.as_str()),
-            s.map_or("?", |s| s.gtypes.as_str())
+            "{STYLE}: {what} type {t}, which is in neither phase (liquid types {l}, gas types {g}); \
+             every type the style acts on must be liquid or gas"
         ))
     }
 
@@ -388,8 +394,8 @@ impl HeatGasLiquid {
     /// dE/dT per unit mass of a particle of type `t` (mass `m`): C_p,l/m or R/(M(γ − 1)).
     fn specific_heat(&self, s: &Settings, t: usize, m: f64) -> Option<f64> {
         match self.phase.get(t).copied().flatten()? {
-            Phase::Liquid => Some(s.liquid.cp / m),
-            Phase::Gas => Some(s.gas.specific_heat()),
+            Phase::Liquid => Some(s.liquid.as_ref()?.cp / m),
+            Phase::Gas => Some(s.gas.as_ref()?.specific_heat()),
         }
     }
 
@@ -479,6 +485,8 @@ impl HeatGasLiquid {
             let s = self.settings_or_err()?;
             (s.liquid, s.gas)
         };
+        // temperatures are held less T_l0 (or less 0 without a liquid): only differences enter
+        let t_offset = liquid.map_or(0.0, |l| l.t0);
         let nall = p.x.len();
         if p.esph.len() < nall || p.rho.len() < nall {
             return Err(UserError(format!("{STYLE}: lammps-dmp internal error: no rho or esph")));
@@ -494,12 +502,14 @@ impl HeatGasLiquid {
                 }
             };
             let e = p.esph[k];
-            let (temp, above_t0) = match phase {
-                Phase::Liquid => (liquid_temperature(e, liquid.t0, liquid.e0, liquid.cp), (e - liquid.e0) / liquid.cp),
-                Phase::Gas => {
-                    let t_g = gas_temperature(e, p.mass[t], gas.molar_mass, gas.gamma, gas.gas_constant);
-                    (t_g, t_g - liquid.t0)
+            // a type has a phase only if the style has that phase (resolve_phases)
+            let (temp, above_t0) = match (phase, liquid, gas) {
+                (Phase::Liquid, Some(l), _) => (liquid_temperature(e, l.t0, l.e0, l.cp), (e - l.e0) / l.cp),
+                (Phase::Gas, _, Some(g)) => {
+                    let t_g = gas_temperature(e, p.mass[t], g.molar_mass, g.gamma, g.gas_constant);
+                    (t_g, t_g - t_offset)
                 }
+                _ => return Err(UserError(format!("{STYLE}: lammps-dmp internal error: type {t} has a phase the style lacks"))),
             };
             if k < p.nlocal {
                 let tag = p.tag.get(k).copied().unwrap_or(-1);
@@ -581,36 +591,58 @@ pub fn g6(v: f64) -> String {
 }
 
 /// Parse the `pair_style` arguments; with `ntypes` 0 (no box yet) the type ranges are only
-/// checked for their form.
+/// checked for their form. The phases and keywords come in any order, each at most once.
 pub fn parse_settings(words: &[&str], ntypes: usize) -> Result<Settings> {
     let a = Args::new(STYLE, "pair_style", words);
-    if words.len() < 9 {
-        return Err(a.error(format!("pair_style expects at least 9 arguments ({SYNTAX}), got {}", words.len())));
-    }
-    must_be_word(&a, 0, "liquid")?;
-    let ltypes = range_form(&a, 1, "Ltypes", ntypes)?;
-    let liquid = Liquid {
-        kappa: a.real(2, "kappa_l", Bound::Positive)?,
-        t0: a.real(3, "T_l0", Bound::Any)?,
-        e0: a.real(4, "E_l0", Bound::Any)?,
-        cp: a.real(5, "Cp_l", Bound::Positive)?,
-    };
-    must_be_word(&a, 6, "gas")?;
-    let gtypes = range_form(&a, 7, "Gtypes", ntypes)?;
-    let mut gas = Gas {
-        kappa: a.real(8, "kappa_g", Bound::Positive)?,
-        gamma: DEFAULT_GAMMA,
-        molar_mass: DEFAULT_MOLAR_MASS,
-        gas_constant: DEFAULT_GAS_CONSTANT,
-    };
-    let mut mean = MeanKind::Arithmetic;
-    let mut k = 9;
+    let (mut liquid, mut ltypes, mut gas_part) = (None, None, None);
+    let (mut gamma, mut molar_mass, mut gas_constant, mut mean) = (None, None, None, None);
+    let mut seen: Vec<(&str, usize)> = Vec::new();
+    let mut k = 0;
     while k < words.len() {
         let key = words[k];
-        if k + 1 >= words.len() {
-            return Err(a.error(format!("pair_style keyword '{key}' (argument {}) needs a value", k + 1)));
+        let (values, what): (usize, &str) = match key {
+            "liquid" => (5, "Ltypes kappa_l T_l0 E_l0 Cp_l"),
+            "gas" => (2, "Gtypes kappa_g"),
+            "gamma" | "molar_mass" | "R" | "mean" => (1, "a value"),
+            _ => {
+                return Err(a.error(format!(
+                    "pair_style argument {} must be liquid, gas or a keyword (gamma, molar_mass, R or mean), got '{key}'",
+                    k + 1
+                )))
+            }
+        };
+        if let Some(&(_, first)) = seen.iter().find(|(w, _)| *w == key) {
+            return Err(a.error(format!(
+                "pair_style keyword '{key}' is given twice (arguments {first} and {}): give it once",
+                k + 1
+            )));
+        }
+        seen.push((key, k + 1));
+        if k + values >= words.len() {
+            return Err(if values == 1 {
+                a.error(format!("pair_style keyword '{key}' (argument {}) needs a value", k + 1))
+            } else {
+                a.error(format!(
+                    "pair_style '{key}' (argument {}) needs {values} values ({what}), got {}",
+                    k + 1,
+                    words.len() - k - 1
+                ))
+            });
         }
         match key {
+            "liquid" => {
+                ltypes = Some(TypeRange { text: range_form(&a, k + 1, "Ltypes", ntypes)?, position: k + 2 });
+                liquid = Some(Liquid {
+                    kappa: a.real(k + 2, "kappa_l", Bound::Positive)?,
+                    t0: a.real(k + 3, "T_l0", Bound::Any)?,
+                    e0: a.real(k + 4, "E_l0", Bound::Any)?,
+                    cp: a.real(k + 5, "Cp_l", Bound::Positive)?,
+                });
+            }
+            "gas" => {
+                let range = TypeRange { text: range_form(&a, k + 1, "Gtypes", ntypes)?, position: k + 2 };
+                gas_part = Some((range, a.real(k + 2, "kappa_g", Bound::Positive)?));
+            }
             "gamma" => {
                 let g = a.real(k + 1, "gamma", Bound::Any)?;
                 if g <= 1.0 {
@@ -620,12 +652,12 @@ pub fn parse_settings(words: &[&str], ntypes: usize) -> Result<Settings> {
                         words[k + 1]
                     )));
                 }
-                gas.gamma = g;
+                gamma = Some(g);
             }
-            "molar_mass" => gas.molar_mass = a.real(k + 1, "molar_mass", Bound::Positive)?,
-            "R" => gas.gas_constant = a.real(k + 1, "R", Bound::Positive)?,
-            "mean" => {
-                mean = match words[k + 1] {
+            "molar_mass" => molar_mass = Some(a.real(k + 1, "molar_mass", Bound::Positive)?),
+            "R" => gas_constant = Some(a.real(k + 1, "R", Bound::Positive)?),
+            _ => {
+                mean = Some(match words[k + 1] {
                     "arithmetic" => MeanKind::Arithmetic,
                     "harmonic" => MeanKind::Harmonic,
                     w => {
@@ -634,24 +666,41 @@ pub fn parse_settings(words: &[&str], ntypes: usize) -> Result<Settings> {
                             k + 2
                         )))
                     }
-                }
-            }
-            _ => {
-                return Err(a.error(format!(
-                    "pair_style argument {} must be a keyword (gamma, molar_mass, R or mean), got '{key}'",
-                    k + 1
-                )))
+                })
             }
         }
-        k += 2;
+        k += values + 1;
     }
-    if !gas.specific_heat().is_finite() {
-        return Err(a.error(format!(
-            "R = {:?}, molar_mass = {:?} and gamma = {:?} give a gas heat capacity R/(M (gamma - 1)) beyond double precision",
-            gas.gas_constant, gas.molar_mass, gas.gamma
-        )));
+    if liquid.is_none() && gas_part.is_none() {
+        return Err(a.error(format!("pair_style needs a liquid or a gas phase, or both ({SYNTAX})")));
     }
-    Ok(Settings { liquid, gas, mean, ltypes, gtypes })
+    let (gtypes, gas) = match gas_part {
+        Some((range, kappa)) => {
+            let gas = Gas {
+                kappa,
+                gamma: gamma.unwrap_or(DEFAULT_GAMMA),
+                molar_mass: molar_mass.unwrap_or(DEFAULT_MOLAR_MASS),
+                gas_constant: gas_constant.unwrap_or(DEFAULT_GAS_CONSTANT),
+            };
+            if !gas.specific_heat().is_finite() {
+                return Err(a.error(format!(
+                    "R = {:?}, molar_mass = {:?} and gamma = {:?} give a gas heat capacity R/(M (gamma - 1)) beyond double precision",
+                    gas.gas_constant, gas.molar_mass, gas.gamma
+                )));
+            }
+            (Some(range), Some(gas))
+        }
+        None => {
+            // the gas law's keywords without a gas would be silently ignored
+            if let Some(&(key, at)) = seen.iter().find(|(w, _)| matches!(*w, "gamma" | "molar_mass" | "R")) {
+                return Err(a.error(format!(
+                    "pair_style keyword '{key}' (argument {at}) sets the gas's temperature law, but there is no gas phase"
+                )));
+            }
+            (None, None)
+        }
+    };
+    Ok(Settings { liquid, gas, mean: mean.unwrap_or(MeanKind::Arithmetic), ltypes, gtypes })
 }
 
 /// A type range's form (`2`, `*`, `2*`, `*3`, `1*3`), before the number of types is known.
@@ -672,26 +721,24 @@ fn range_form(a: &Args, k: usize, name: &str, ntypes: usize) -> Result<String> {
 
 /// The phase and conductivity of every type 1..=ntypes (index 0 unused).
 fn resolve_phases(s: &Settings, ntypes: usize) -> Result<(Vec<Option<Phase>>, Vec<f64>)> {
-    let words = [s.ltypes.as_str(), s.gtypes.as_str()];
-    let a = Args::new(STYLE, "pair_style", &words);
-    // positions in the pair_style line, for the messages
-    let (llo, lhi) = a.type_range(0, "Ltypes", ntypes).map_err(|_| range_error(&s.ltypes, 2, "Ltypes", ntypes))?;
-    let (glo, ghi) = a.type_range(1, "Gtypes", ntypes).map_err(|_| range_error(&s.gtypes, 8, "Gtypes", ntypes))?;
     let mut phase = vec![None; ntypes + 1];
     let mut kappa = vec![0.0; ntypes + 1];
-    for t in llo..=lhi {
-        phase[t] = Some(Phase::Liquid);
-        kappa[t] = s.liquid.kappa;
-    }
-    for t in glo..=ghi {
-        if phase[t].is_some() {
-            return Err(UserError(format!(
-                "{STYLE}: type {t} is in both phases (liquid types {}, gas types {})",
-                s.ltypes, s.gtypes
-            )));
+    let parts = [
+        (s.ltypes.as_ref(), s.liquid.map(|l| l.kappa), Phase::Liquid, "Ltypes"),
+        (s.gtypes.as_ref(), s.gas.map(|g| g.kappa), Phase::Gas, "Gtypes"),
+    ];
+    for (range, k, ph, name) in parts {
+        let (Some(range), Some(k)) = (range, k) else { continue };
+        let (lo, hi) =
+            parse_type_range(&range.text, ntypes).ok_or_else(|| range_error(&range.text, range.position, name, ntypes))?;
+        for t in lo..=hi {
+            if phase[t].is_some() {
+                let (l, g) = s.ranges();
+                return Err(UserError(format!("{STYLE}: type {t} is in both phases (liquid types {l}, gas types {g})")));
+            }
+            phase[t] = Some(ph);
+            kappa[t] = k;
         }
-        phase[t] = Some(Phase::Gas);
-        kappa[t] = s.gas.kappa;
     }
     Ok((phase, kappa))
 }

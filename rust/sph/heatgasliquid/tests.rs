@@ -192,6 +192,9 @@ fn one_liquid_phase_is_heat_conduction() {
         let cps = cp.to_string();
         let mut p = style(&["liquid", "1", &ks, "1.0", "1.0", &cps, "gas", "2", "0.05"], 2, &[&["*", "*", "0.4"]]);
         let ours = eval(&mut p, &c, three_d);
+        // the liquid alone (no gas phase invented): type 1 only
+        let mut alone = style(&["liquid", "1*2", &ks, "1.0", "1.0", &cps], 2, &[&["*", "*", "0.4"]]);
+        assert_eq!(eval(&mut alone, &c, three_d), ours);
         let d = kappa * c.mass[1] / (rho * cp);
         let mut hc = SphPair::new(PairKind::HeatConduction);
         hc.settings(&[]).unwrap();
@@ -273,14 +276,25 @@ fn settings_errors_name_the_argument() {
     };
     assert_eq!(
         err(&TWO_PHASES[..8], 2),
-        "pair_style sph/heatgasliquid: pair_style expects at least 9 arguments (liquid Ltypes kappa_l T_l0 E_l0 Cp_l \
-         gas Gtypes kappa_g [gamma g] [molar_mass M] [R R] [mean arithmetic|harmonic]), got 8"
+        "pair_style sph/heatgasliquid: pair_style 'gas' (argument 7) needs 2 values (Gtypes kappa_g), got 1"
     );
+    assert!(err(&TWO_PHASES[..5], 2).contains("pair_style 'liquid' (argument 1) needs 5 values (Ltypes kappa_l T_l0 E_l0 Cp_l), got 4"));
     assert_eq!(
-        err(&s(&[(0, "gas")]), 2),
-        "pair_style sph/heatgasliquid: pair_style argument 1 must be the keyword 'liquid', got 'gas'"
+        err(&[], 2),
+        "pair_style sph/heatgasliquid: pair_style needs a liquid or a gas phase, or both ([liquid Ltypes kappa_l T_l0 \
+         E_l0 Cp_l] [gas Gtypes kappa_g] [gamma g] [molar_mass M] [R R] [mean arithmetic|harmonic], with at least one phase)"
     );
-    assert!(err(&s(&[(6, "vapour")]), 2).contains("argument 7 must be the keyword 'gas', got 'vapour'"));
+    assert!(err(&s(&[(6, "vapour")]), 2).contains("argument 7 must be liquid, gas or a keyword (gamma, molar_mass, R or mean), got 'vapour'"));
+    // a phase or keyword given twice is refused, not the last one taken
+    assert_eq!(
+        err(&with(&["gamma", "1.3", "gamma", "1.5"]), 2),
+        "pair_style sph/heatgasliquid: pair_style keyword 'gamma' is given twice (arguments 10 and 12): give it once"
+    );
+    assert!(err(&with(&["gas", "2", "0.1"]), 2).contains("keyword 'gas' is given twice (arguments 7 and 10)"));
+    assert!(err(&with(&["mean", "harmonic", "mean", "harmonic"]), 2).contains("keyword 'mean' is given twice"));
+    // the gas law's keywords need a gas
+    assert!(err(&["liquid", "1", "0.6", "300", "2.0", "0.01", "molar_mass", "0.018"], 2)
+        .contains("keyword 'molar_mass' (argument 7) sets the gas's temperature law, but there is no gas phase"));
     assert_eq!(
         err(&s(&[(2, "0")]), 2),
         "pair_style sph/heatgasliquid: pair_style argument 3 (kappa_l) must be a number > 0, got '0'"
@@ -307,18 +321,25 @@ fn settings_errors_name_the_argument() {
         .contains("argument 11 (mean) must be arithmetic or harmonic, got 'geometric'"));
     assert!(err(&with(&["mean"]), 2).contains("pair_style keyword 'mean' (argument 10) needs a value"));
     assert!(err(&with(&["gamma", "1.3", "cv", "1"]), 2)
-        .contains("argument 12 must be a keyword (gamma, molar_mass, R or mean), got 'cv'"));
+        .contains("argument 12 must be liquid, gas or a keyword (gamma, molar_mass, R or mean), got 'cv'"));
     assert!(err(&with(&["R", "1e300", "molar_mass", "1e-10"]), 2).contains("beyond double precision"));
 
     // defaults, and keywords in any order, the last one winning
     let st = parse_settings(&TWO_PHASES, 2).unwrap();
-    assert_eq!(st.gas, Gas { kappa: 0.05, gamma: 1.4, molar_mass: 18.0, gas_constant: 8314.33 });
+    assert_eq!(st.gas, Some(Gas { kappa: 0.05, gamma: 1.4, molar_mass: 18.0, gas_constant: 8314.33 }));
     assert_eq!(st.mean, MeanKind::Arithmetic);
-    assert_eq!(st.liquid, Liquid { kappa: 0.6, t0: 300.0, e0: 2.0, cp: 0.01 });
-    let st = parse_settings(&with(&["mean", "harmonic", "R", "8.314", "gamma", "1.67", "molar_mass", "0.018", "gamma", "1.3"]), 0)
-        .unwrap();
-    assert_eq!(st.gas, Gas { kappa: 0.05, gamma: 1.3, molar_mass: 0.018, gas_constant: 8.314 });
+    assert_eq!(st.liquid, Some(Liquid { kappa: 0.6, t0: 300.0, e0: 2.0, cp: 0.01 }));
+    let st = parse_settings(&with(&["mean", "harmonic", "R", "8.314", "gamma", "1.3", "molar_mass", "0.018"]), 0).unwrap();
+    assert_eq!(st.gas, Some(Gas { kappa: 0.05, gamma: 1.3, molar_mass: 0.018, gas_constant: 8.314 }));
     assert_eq!(st.mean, MeanKind::Harmonic);
+    // either phase alone, and the phases in either order
+    let st = parse_settings(&TWO_PHASES[..6], 2).unwrap();
+    assert_eq!((st.gas, st.gtypes), (None, None));
+    let st = parse_settings(&["gas", "1*2", "0.05", "gamma", "1.67"], 2).unwrap();
+    assert_eq!((st.liquid, st.gas.unwrap().gamma), (None, 1.67));
+    let swapped = ["gas", "2", "0.05", "liquid", "1", "0.6", "300", "2.0", "0.01"];
+    let (a, b) = (parse_settings(&swapped, 2).unwrap(), parse_settings(&TWO_PHASES, 2).unwrap());
+    assert_eq!((a.liquid, a.gas), (b.liquid, b.gas));
 }
 
 #[test]
@@ -397,4 +418,19 @@ fn a_temperature_out_of_range_names_the_atom() {
     let mut parts = g.particles();
     parts.nlocal = 3;
     p.compute(&parts, &mut desph, &g.half_list(), &cutsq, false, false).unwrap();
+}
+
+/// A type outside the only phase stays an error; the gas alone exchanges heat too.
+#[test]
+fn one_phase_alone() {
+    let mut p = HeatGasLiquid::new();
+    p.settings(&["liquid", "1", "0.6", "300", "2", "0.01"], 2).unwrap();
+    let mut flags = vec![0; 9];
+    let e = p.coeff(2, &["*", "*", "0.5"], &mut flags).unwrap_err();
+    assert!(e.0.contains("includes type 2, which is in neither phase (liquid types 1, gas types none)"), "{}", e.0);
+    let mut g = style(&["gas", "*", "0.05"], 2, &[&["*", "*", "0.5"]]);
+    let c = Cloud::random(30, false, 3, 2, 1.0);
+    let d = eval(&mut g, &c, false);
+    assert!(d.iter().any(|v| *v != 0.0));
+    assert!(d.iter().sum::<f64>().abs() < 1e-12 * d.iter().fold(0.0f64, |a, b| a.max(b.abs())));
 }

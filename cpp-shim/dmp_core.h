@@ -114,6 +114,11 @@ typedef struct DmpIntegrate {
    * the current time step, for error messages
    */
   int64_t ntimestep;
+  /**
+   * fix sph's final half step fails for an atom whose new velocity would carry it farther
+   * than this in one step (LAMMPS' neighbour cutoff, pair cutoff + skin); 0: no limit
+   */
+  double max_move;
 } DmpIntegrate;
 
 /**

@@ -69,6 +69,7 @@ DmpIntegrate integrate_view(Atom *atom, int nlocal, int groupbit, double dtf, do
   a.dth = dth;
   a.tag = atom->tag;
   a.ntimestep = -1;    // set by the caller when it knows the step
+  a.max_move = 0.0;    // no limit unless the caller sets one
   return a;
 }
 

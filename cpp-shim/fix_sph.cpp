@@ -9,6 +9,7 @@
 #include "error.h"
 #include "force.h"
 #include "modify.h"
+#include "neighbor.h"
 #include "update.h"
 
 #include <mpi.h>
@@ -84,6 +85,9 @@ void FixSPH::stage(int which)
   if (igroup == atom->firstgroup) nlocal = atom->nfirst;
   DmpIntegrate view = integrate_view(atom, nlocal, groupbit, dtf, dtv, 0.5 * dtv);
   view.ntimestep = update->ntimestep;
+  // an atom that would move farther than the neighbour cutoff in one step has blown up: its
+  // pairs would be missed and LAMMPS would end in "Lost atoms"
+  view.max_move = neighbor->cutneighmax;
   DmpError err;
   bool ok = dmp_fix_sph(which, &view, &err);
   // the first half step of fix sph checks nothing (its inputs were checked the stage before)

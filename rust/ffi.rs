@@ -13,7 +13,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use crate::args::UserError;
 use crate::bond::kv::{KelvinVoigt, KvCoeff};
 use crate::bond::{BondAtoms, EvTally, NoTally};
-use crate::integrate::{self, AtomQuantity, SphAtoms, Step};
+use crate::integrate::{self, AtomQuantity, FinalFault, Runaway, SphAtoms, Step};
 use crate::sph::heatgasliquid::HeatGasLiquid;
 use crate::sph::pair::{PairKind, SphPair, VirialRequest};
 use crate::sph::viscosity::{self, ViscosityRules};
@@ -89,6 +89,9 @@ pub struct DmpIntegrate {
     pub tag: *const c_int,
     /// the current time step, for error messages
     pub ntimestep: i64,
+    /// fix sph's final half step fails for an atom whose new velocity would carry it farther
+    /// than this in one step (LAMMPS' neighbour cutoff, pair cutoff + skin); 0: no limit
+    pub max_move: f64,
 }
 
 /// An SPH pair style instance, owned by its C++ `Pair`.
@@ -486,7 +489,13 @@ pub extern "C" fn dmp_fix_sph(stage: c_int, a: *const DmpIntegrate, err: *mut Dm
                 integrate::sph_initial(&mut atoms, a.groupbit, s);
                 Ok(())
             }
-            2 => integrate::sph_final(&mut atoms, a.groupbit, s),
+            2 => {
+                let limit = if a.max_move > 0.0 { a.max_move } else { f64::INFINITY };
+                return integrate::sph_final(&mut atoms, a.groupbit, s, limit).map_err(|fault| match fault {
+                    FinalFault::NonFinite(bad) => non_finite_error(a, stage, bad),
+                    FinalFault::Runaway(r) => runaway_error(a, r),
+                });
+            }
             3 => integrate::stationary_half(&mut atoms, a.groupbit, s),
             8 | 9 => integrate::check_rates(&atoms, a.groupbit, stage == 8),
             _ => return Err(UserError(format!("lammps-dmp: unknown integrator stage {stage}"))),
@@ -1024,3 +1033,18 @@ fn non_finite_error(a: &DmpIntegrate, stage: c_int, bad: integrate::NonFinite) -
     ))
 }
 
+
+/// The `ERROR:` text for an atom whose velocity would carry it out of its neighbours' reach.
+fn runaway_error(a: &DmpIntegrate, r: Runaway) -> UserError {
+    let n = a.nlocal.max(0) as usize;
+    let who = match slice(a.tag, n).get(r.index) {
+        Some(tag) => format!("atom {tag}"),
+        None => format!("local atom {}", r.index),
+    };
+    UserError(format!(
+        "fix sph: {who} has velocity v = {:?} at step {}: it would move {:?} in one step (dt = {:?}), farther than \
+         the neighbour cutoff {:?} (pair cutoff + skin); the run has blown up (a force far too large for the time \
+         step: check dt against the scene's limits and the atoms' viscosity and pressure) and cannot continue",
+        r.v, a.ntimestep, r.step, a.dtv, r.limit
+    ))
+}

@@ -43,6 +43,25 @@ pub struct Step {
     pub dth: f64,
 }
 
+/// An atom whose new velocity would carry it farther in one step than `limit` (LAMMPS'
+/// neighbour cutoff, pair cutoff + skin): finite, but the run has blown up (beyond it the
+/// neighbour lists miss its pairs and LAMMPS ends in "Lost atoms").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Runaway {
+    pub index: usize,
+    pub v: [f64; 3],
+    /// |v| dt
+    pub step: f64,
+    pub limit: f64,
+}
+
+/// Why the final half step stopped: a NaN or infinity, or a runaway atom.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FinalFault {
+    NonFinite(NonFinite),
+    Runaway(Runaway),
+}
+
 /// A per-atom value that is NaN or ±inf, found by the integrators' scans: the atom's index
 /// among the owned atoms, the field, and its value (`width` of the 3 entries are used).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -142,9 +161,12 @@ pub fn sph_initial(a: &mut SphAtoms, groupbit: i32, s: Step) {
 
 /// Second half of the step: v by a half kick, E and ρ by a half step. Fails naming the first
 /// atom whose force or rates from this step's force evaluation, or new velocity, are not
-/// finite (ρ and E are checked by the pair styles before each force evaluation).
-pub fn sph_final(a: &mut SphAtoms, groupbit: i32, s: Step) -> Result<(), NonFinite> {
+/// finite (ρ and E are checked by the pair styles before each force evaluation), or whose new
+/// velocity would carry it farther than `max_move` in the next step (`f64::INFINITY`: no limit).
+pub fn sph_final(a: &mut SphAtoms, groupbit: i32, s: Step, max_move: f64) -> Result<(), FinalFault> {
     let mut sum = 0.0;
+    // |v|² dt² against max_move², as a running maximum (no branch in the loop)
+    let mut fastest = 0.0f64;
     for i in 0..a.mask.len() {
         if a.mask[i] & groupbit == 0 {
             continue;
@@ -159,9 +181,25 @@ pub fn sph_final(a: &mut SphAtoms, groupbit: i32, s: Step) -> Result<(), NonFini
         a.esph[i] += s.dth * desph;
         a.rho[i] += s.dth * drho;
         sum += (sum3(f) + sum3(a.v[i])) + (desph + drho);
+        let v = a.v[i];
+        fastest = fastest.max(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     }
     let which = Fields { f: true, rates: true, v: true, x: false, vest: false, state: true };
-    verdict(a, groupbit, !sum.is_finite(), which)
+    verdict(a, groupbit, !sum.is_finite(), which).map_err(FinalFault::NonFinite)?;
+    let limit2 = (max_move / s.dtv) * (max_move / s.dtv);
+    if fastest > limit2 {
+        for i in 0..a.mask.len() {
+            let v = a.v[i];
+            let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+            if a.mask[i] & groupbit != 0 && v2 > limit2 {
+                // |v| without overflow (|v|² may be inf)
+                let big = v[0].abs().max(v[1].abs()).max(v[2].abs());
+                let norm = big * ((v[0] / big).powi(2) + (v[1] / big).powi(2) + (v[2] / big).powi(2)).sqrt();
+                return Err(FinalFault::Runaway(Runaway { index: i, v, step: norm * s.dtv, limit: max_move }));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Test builds only (feature `panic-test`): with `DMP_PANIC_TEST=message` the kernel panics
@@ -284,7 +322,7 @@ mod tests {
                 esph: &mut e, desph: &de, typ: &typ, mass: &mass, rmass: &[],
             };
             sph_initial(&mut a, 1, s);
-            sph_final(&mut a, 1, s).unwrap();
+            sph_final(&mut a, 1, s, f64::INFINITY).unwrap();
         }
         let t = dt * n as f64;
         assert_relative_eq!(x[0][0], t + 0.5 * 1.0 * t * t, max_relative = 1e-12);
@@ -344,7 +382,9 @@ mod tests {
             let got = match field {
                 "force f" | "density rate drho" | "energy rate desph" => {
                     let at_setup = check_rates(&a, 1, true).unwrap_err();
-                    let in_step = sph_final(&mut a, 1, s).unwrap_err();
+                    let FinalFault::NonFinite(in_step) = sph_final(&mut a, 1, s, f64::INFINITY).unwrap_err() else {
+                        panic!("{field}: not reported as non-finite")
+                    };
                     assert_eq!((at_setup.index, at_setup.field), (in_step.index, in_step.field), "{field}");
                     if field != "force f" {
                         // walls: only the rates matter
@@ -370,7 +410,7 @@ mod tests {
         };
         // large finite values whose sum overflows are not reported
         assert_eq!(check_rates(&a, 1, true), Ok(()));
-        assert_eq!(sph_final(&mut a, 1, Step { dtf: 1e-10, dtv: 1e-10, dth: 1e-10 }), Ok(()));
+        assert_eq!(sph_final(&mut a, 1, Step { dtf: 1e-10, dtv: 1e-10, dth: 1e-10 }, f64::INFINITY), Ok(()));
     }
 
     /// An overflow inside a step (a finite velocity that the kick makes infinite) is caught
@@ -384,8 +424,39 @@ mod tests {
             mask: &mask, x: &mut x, v: &mut v, f: &f, vest: &mut vest, rho: &mut rho, drho: &drho,
             esph: &mut e, desph: &de, typ: &[1], mass: &[0.0, 1.0], rmass: &[],
         };
-        let got = sph_final(&mut a, 1, Step { dtf: 1.0, dtv: 1.0, dth: 1.0 }).unwrap_err();
+        let FinalFault::NonFinite(got) = sph_final(&mut a, 1, Step { dtf: 1.0, dtv: 1.0, dth: 1.0 }, 2.0).unwrap_err() else {
+            panic!("an infinite velocity is a non-finite value first")
+        };
         assert_eq!(got.field, "velocity v");
         assert_eq!(got.value[0], f64::INFINITY);
+    }
+
+    /// A finite velocity that would carry an atom farther than the limit in one step (a run
+    /// that has blown up, e.g. by a viscosity of 1e298) names the first such group atom; one
+    /// just below the limit, or outside the group, does not count.
+    #[test]
+    fn a_runaway_atom_is_named() {
+        let mask = [1, 1, 0, 1];
+        let (mut x, mut v, f, mut vest) = ([[0.0; 3]; 4], [[0.0; 3]; 4], [[0.0; 3]; 4], [[0.0; 3]; 4]);
+        v[1] = [1.9e3, 0.0, 0.0]; // moves 1.9 in dt = 1e-3: below 2.0
+        v[2] = [1e200, 0.0, 0.0]; // outside the group
+        v[3] = [1e160, 1e160, 0.0]; // |v|^2 overflows: a KinEng of inf
+        let (mut rho, drho, mut e, de) = ([1.0; 4], [0.0; 4], [1.0; 4], [0.0; 4]);
+        let mut a = SphAtoms {
+            mask: &mask, x: &mut x, v: &mut v, f: &f, vest: &mut vest, rho: &mut rho, drho: &drho,
+            esph: &mut e, desph: &de, typ: &[1; 4], mass: &[0.0, 1.0], rmass: &[],
+        };
+        let s = Step { dtf: 5e-4, dtv: 1e-3, dth: 5e-4 };
+        let got = sph_final(&mut a, 1, s, 2.0).unwrap_err();
+        assert!(matches!(got, FinalFault::Runaway(Runaway { index: 3, limit: 2.0, .. })), "{got:?}");
+        let FinalFault::Runaway(r) = got else { panic!() };
+        assert!((r.step / (1e157 * 2f64.sqrt()) - 1.0).abs() < 1e-12, "{}", r.step);
+        a.v[3] = [2.1e3, 0.0, 0.0];
+        let FinalFault::Runaway(r) = sph_final(&mut a, 1, s, 2.0).unwrap_err() else { panic!() };
+        assert_eq!(r.index, 3);
+        assert!((r.step - 2.1).abs() < 1e-12);
+        a.v[3] = [0.0; 3];
+        assert_eq!(sph_final(&mut a, 1, s, 2.0), Ok(()));
+        assert_eq!(sph_final(&mut a, 1, s, f64::INFINITY), Ok(()));
     }
 }

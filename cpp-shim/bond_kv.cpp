@@ -98,6 +98,7 @@ void BondKV::compute(int eflag, int vflag)
   a.x = first(atom->x);
   a.v = first(atom->v);
   a.f = first(atom->f);
+  a.tag = atom->tag;
   DmpBondTally t;
   t.energy = eflag_global ? &energy : nullptr;
   t.virial = vflag_global ? virial : nullptr;

@@ -131,6 +131,10 @@ typedef struct DmpBondAtoms {
   const double *x;
   const double *v;
   double *f;
+  /**
+   * atom IDs (nall entries; may be null: messages then give local indices)
+   */
+  const int *tag;
 } DmpBondAtoms;
 
 /**

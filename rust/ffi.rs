@@ -646,6 +646,8 @@ pub struct DmpBondAtoms {
     pub x: *const f64,
     pub v: *const f64,
     pub f: *mut f64,
+    /// atom IDs (nall entries; may be null: messages then give local indices)
+    pub tag: *const c_int,
 }
 
 /// Where to tally (LAMMPS' `Bond::energy`, `virial`, `eatom`, `vatom`); null members are not
@@ -756,7 +758,7 @@ pub extern "C" fn dmp_bond_kv_compute(
         // SAFETY: the shim passes valid structs for the duration of the call.
         let (a, t) = unsafe { (&*atoms, &*tally) };
         let nall = a.nall.max(0) as usize;
-        let view = BondAtoms { nlocal: a.nlocal.max(0) as usize, x: vec3(a.x, nall), v: vec3(a.v, nall) };
+        let view = BondAtoms { nlocal: a.nlocal.max(0) as usize, x: vec3(a.x, nall), v: vec3(a.v, nall), tag: slice(a.tag, nall) };
         let f = vec3_mut(a.f, nall);
         let bonds = slice(bondlist as *const [c_int; 3], nbondlist.max(0) as usize);
         let newton = newton != 0;

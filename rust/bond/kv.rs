@@ -93,6 +93,13 @@ impl KelvinVoigt {
             r0: a.real(2, "r0", Bound::NonNegative)?,
             b: a.real(3, "b", Bound::NonNegative)?,
         };
+        // the force is 2K (r - r0): a K whose double overflows gives inf (and NaN) at any stretch
+        if !(2.0 * c.k).is_finite() {
+            return Err(a.error(format!(
+                "bond_coeff K = {:?} is beyond double precision: the spring force 2K (r - r0) overflows at any stretch",
+                c.k
+            )));
+        }
         for t in lo..=hi {
             self.coeff[t] = c;
             self.set[t] = true;
@@ -168,6 +175,8 @@ impl KelvinVoigt {
     ) -> Result<()> {
         let (x, v, nlocal) = (atoms.x, atoms.v, atoms.nlocal);
         let nall = x.len().min(f.len());
+        // a force or energy that overflows is reported below, naming the bond, before it spreads
+        let mut finite = true;
         for &[i1, i2, t] in bonds {
             let (i, j) = (i1 as usize, i2 as usize);
             let c = match self.coefficients(t as usize) {
@@ -184,6 +193,7 @@ impl KelvinVoigt {
             let r = dot(del, del).sqrt();
             let del_dot_dv = if DASHPOT { dot(del, sub(v[i], v[j])) } else { 0.0 };
             let fbond = kelvin_voigt_force(&c, r, del_dot_dv);
+            finite &= (fbond * r).is_finite() & spring_energy(&c, r).is_finite();
             if newton || i < nlocal {
                 for k in 0..3 {
                     f[i][k] += del[k] * fbond;
@@ -197,7 +207,37 @@ impl KelvinVoigt {
             let ebond = if T::ENERGY { spring_energy(&c, r) } else { 0.0 };
             tally.bond(i, j, ebond, fbond, del);
         }
-        Ok(())
+        if finite {
+            return Ok(());
+        }
+        Err(self.overflow_fault(atoms, bonds, DASHPOT))
+    }
+
+    /// The error for the first bond whose force or energy is not finite.
+    fn overflow_fault(&self, atoms: &BondAtoms, bonds: &[[i32; 3]], dashpot: bool) -> UserError {
+        let id = |i: usize| atoms.tag.get(i).map_or(format!("local atom {i}"), |t| format!("atom {t}"));
+        for &[i1, i2, t] in bonds {
+            let (i, j) = (i1 as usize, i2 as usize);
+            let Some(c) = self.coefficients(t as usize) else { continue };
+            let del = sub(atoms.x[i], atoms.x[j]);
+            let r = dot(del, del).sqrt();
+            let dv = if dashpot { dot(del, sub(atoms.v[i], atoms.v[j])) } else { 0.0 };
+            let (fbond, e) = (kelvin_voigt_force(&c, r, dv), spring_energy(&c, r));
+            if !((fbond * r).is_finite() && e.is_finite()) {
+                return UserError(format!(
+                    "{STYLE}: the bond of type {t} between {} and {} has a force |F| = {:?} and energy {:?} beyond \
+                     double precision (r = {r:?}, K = {:?}, r0 = {:?}, b = {:?}); the run cannot continue",
+                    id(i),
+                    id(j),
+                    (fbond * r).abs(),
+                    e,
+                    c.k,
+                    c.r0,
+                    c.b
+                ));
+            }
+        }
+        UserError(format!("{STYLE}: lammps-dmp internal error: a bond overflowed that no bond overflows"))
     }
 
     /// LAMMPS' `Bond::single`: the spring energy and `fbond` of a bond of type `t` at distance

@@ -14,6 +14,8 @@ pub struct BondAtoms<'a> {
     pub x: &'a [[f64; 3]],
     /// `atom->v`; may be empty for a style (or scene) that does not read velocities
     pub v: &'a [[f64; 3]],
+    /// atom IDs, for messages (may be empty: messages then give local indices)
+    pub tag: &'a [i32],
 }
 
 /// Energy and virial tallies of one bond, chosen once per compute so that a step that asks

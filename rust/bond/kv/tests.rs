@@ -46,7 +46,7 @@ fn ring(n: usize, seed: u64) -> Ring {
 
 fn forces(s: &KelvinVoigt, x: &[[f64; 3]], v: &[[f64; 3]], bonds: &[[i32; 3]]) -> Vec<[f64; 3]> {
     let mut f = vec![[0.0; 3]; x.len()];
-    s.compute(&BondAtoms { nlocal: x.len(), x, v }, &mut f, bonds, true, &mut NoTally).unwrap();
+    s.compute(&BondAtoms { nlocal: x.len(), x, v, tag: &[] }, &mut f, bonds, true, &mut NoTally).unwrap();
     f
 }
 
@@ -55,7 +55,7 @@ fn energy(s: &KelvinVoigt, x: &[[f64; 3]], bonds: &[[i32; 3]]) -> f64 {
     let mut f = vec![[0.0; 3]; x.len()];
     let mut t = EvTally { nlocal: x.len(), newton: true, energy: Some(&mut e), virial: None, eatom: None, vatom: None };
     let still = vec![[0.0; 3]; x.len()];
-    s.compute(&BondAtoms { nlocal: x.len(), x, v: &still }, &mut f, bonds, true, &mut t).unwrap();
+    s.compute(&BondAtoms { nlocal: x.len(), x, v: &still, tag: &[] }, &mut f, bonds, true, &mut t).unwrap();
     e
 }
 
@@ -180,7 +180,7 @@ fn newton_off_leaves_ghosts_alone_and_tallies_halves() {
     let s = style(1, &[&["1", "100", "1.0", "0.5"]]);
     let x = [[0.9, 1.2, 0.0], [0.0, 0.0, 0.0]];
     let v = [[0.5, 0.4, 0.2], [-0.1, 0.2, 0.0]];
-    let atoms = BondAtoms { nlocal: 1, x: &x, v: &v }; // atom 1 is a ghost
+    let atoms = BondAtoms { nlocal: 1, x: &x, v: &v, tag: &[] }; // atom 1 is a ghost
     let (mut e, mut g, mut ea, mut va) = (0.0, [0.0; 6], vec![0.0; 2], vec![[0.0; 6]; 2]);
     let mut f = vec![[0.0; 3]; 2];
     let mut t = EvTally {
@@ -214,7 +214,7 @@ fn tallies_do_not_change_forces() {
     let mut f = vec![[0.0; 3]; n];
     let mut t =
         EvTally { nlocal: n, newton: true, energy: Some(&mut e), virial: Some(&mut g), eatom: Some(&mut ea), vatom: Some(&mut va) };
-    s.compute(&BondAtoms { nlocal: n, x: &ring.x, v: &ring.v }, &mut f, &ring.bonds, true, &mut t).unwrap();
+    s.compute(&BondAtoms { nlocal: n, x: &ring.x, v: &ring.v, tag: &[] }, &mut f, &ring.bonds, true, &mut t).unwrap();
     assert_eq!(f, plain);
     assert_relative_eq!(ea.iter().sum::<f64>(), e, max_relative = 1e-14);
     for k in 0..6 {
@@ -303,10 +303,32 @@ fn bad_bond_list_entries_are_errors_not_crashes() {
     let s = style(1, &[&["1", "1", "1", "1"]]);
     let x = [[0.0; 3]; 2];
     let mut f = vec![[0.0; 3]; 2];
-    let atoms = BondAtoms { nlocal: 2, x: &x, v: &x };
+    let atoms = BondAtoms { nlocal: 2, x: &x, v: &x, tag: &[] };
     for bad in [[0, 2, 1], [0, 1, 2], [-1, 1, 1], [0, 1, 0]] {
         assert!(s.compute(&atoms, &mut f, &[bad], true, &mut NoTally).is_err(), "{bad:?}");
     }
-    let no_v = BondAtoms { nlocal: 2, x: &x, v: &[] };
+    let no_v = BondAtoms { nlocal: 2, x: &x, v: &[], tag: &[] };
     assert!(s.compute(&no_v, &mut f, &[[0, 1, 1]], true, &mut NoTally).unwrap_err().0.contains("velocities"));
+}
+
+/// A K whose spring force overflows at any stretch is refused at bond_coeff; a force or energy
+/// that overflows during a run names the bond's atoms instead of spreading NaN.
+#[test]
+fn overflowing_bonds_are_refused_or_named() {
+    let mut s = KelvinVoigt::new();
+    let mut flags = vec![0; 2];
+    let e = s.coeff(1, &["1", "1e308", "1.0", "0.0"], &mut flags).unwrap_err().0;
+    assert!(e.contains("bond_coeff K = 1e308 is beyond double precision"), "{e}");
+    assert_eq!(flags, [0, 0]);
+    let s = style(1, &[&["1", "1e300", "1.0", "0.0"]]);
+    let x = [[0.0; 3], [1e9, 0.0, 0.0], [2e9, 0.0, 0.0]];
+    let mut f = vec![[0.0; 3]; 3];
+    let atoms = BondAtoms { nlocal: 3, x: &x, v: &x, tag: &[7, 8, 9] };
+    // 2K (r - r0) = 2e300 * 1e9 overflows for both bonds: the first in the list is named
+    let e = s.compute(&atoms, &mut f, &[[1, 2, 1], [0, 1, 1]], true, &mut NoTally).unwrap_err().0;
+    assert!(e.contains("the bond of type 1 between atom 8 and atom 9 has a force |F| = inf"), "{e}");
+    // a stretch the double can hold
+    let x = [[0.0; 3], [1.5, 0.0, 0.0], [3.0, 0.0, 0.0]];
+    let atoms = BondAtoms { nlocal: 3, x: &x, v: &x, tag: &[7, 8, 9] };
+    s.compute(&atoms, &mut f, &[[1, 2, 1]], true, &mut NoTally).unwrap();
 }

@@ -10,8 +10,11 @@
 #include "force.h"
 #include "memory.h"
 #include "neighbor.h"
+#include "update.h"
 
+#include <cmath>
 #include <cstdio>
+#include <mpi.h>
 #include <cstdlib>
 #include <vector>
 
@@ -81,6 +84,29 @@ void BondKV::init_style()
 {
   DmpError err;
   check(dmp_bond_kv_init(core, comm->ghost_velocity, &err), err);
+  check_timestep();
+}
+
+// warn (from rank 0) when dt exceeds the spring's or the dashpot's stability limit, which needs
+// the smallest mass of an atom with a bond of each type over all ranks
+void BondKV::check_timestep()
+{
+  int n1 = atom->nbondtypes + 1;
+  std::vector<double> local(n1, INFINITY), global(n1, INFINITY);
+  if (atom->num_bond && atom->bond_type) {
+    for (int i = 0; i < atom->nlocal; i++) {
+      double m = atom->rmass_flag ? atom->rmass[i] : (atom->mass ? atom->mass[atom->type[i]] : INFINITY);
+      for (int k = 0; k < atom->num_bond[i]; k++) {
+        int t = atom->bond_type[i][k];
+        if (t > 0 && t < n1 && m < local[t]) local[t] = m;
+      }
+    }
+  }
+  MPI_Allreduce(local.data(), global.data(), n1, MPI_DOUBLE, MPI_MIN, world);
+  DmpError err, warning;
+  int warned = dmp_bond_kv_dt_check(core, atom->nbondtypes, global.data(), update->dt, &warning, &err);
+  check(warned >= 0, err);
+  if (warned == 1 && comm->me == 0) error->warning(FLERR, warning.text);
 }
 
 double BondKV::equilibrium_distance(int btype)

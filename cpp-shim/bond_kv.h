@@ -27,6 +27,7 @@ class BondKV : public LAMMPS_NS::Bond {
   int nsetflag;    // bond types setflag has room for
   void allocate();
   void check(bool ok, const DmpError &err, bool all = true);
+  void check_timestep();
 };
 
 LAMMPS_NS::Bond *create_bond_kv(LAMMPS_NS::LAMMPS *lmp);

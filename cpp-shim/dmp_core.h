@@ -190,6 +190,20 @@ bool dmp_pair_init_one(struct DmpPair *p, int i, int j, double *cut, struct DmpE
 bool dmp_pair_compute(struct DmpPair *p, const struct DmpAtoms *atoms, const struct DmpNeighList *list, const double *cutsq, int dimension, int newton, const struct DmpVirial *virial, struct DmpError *err);
 
 /**
+ * Per type (ntypes + 1 rows of 3 doubles in `out`), over this rank's owned atoms: the largest
+ * sound speed the style uses, −(the smallest density), the largest μ/ρ of atoms with a
+ * viscosity law; −∞ where there are none. For the caller's MPI_MAX and [`dmp_pair_dt_check`].
+ */
+bool dmp_pair_type_stats(struct DmpPair *p, const struct DmpAtoms *atoms, double *out, struct DmpError *err);
+
+/**
+ * The time-step check at `run` from the global per-type `stats` of [`dmp_pair_type_stats`]:
+ * 1 and a message in `warning` when `dt` exceeds a limit of the scene (acoustic, viscous or heat
+ * diffusion) and that warning was not given before, 0 when not, -1 and `err` on failure.
+ */
+int dmp_pair_dt_check(struct DmpPair *p, int ntypes, const double *stats, double dt, int dimension, struct DmpError *warning, struct DmpError *err);
+
+/**
  * `sph/rhosum`: 1 if the density of the owned atoms was recomputed, 0 if not, -1 on error.
  * Over a half list; with `newton` the ghosts' rho then hold sums for their owners (reverse
  * communication with [`dmp_unpack_add`]). Atoms with `mask & frozen != 0` (`fix
@@ -264,6 +278,13 @@ bool dmp_bond_kv_coeff(struct DmpBondKV *p, int nbondtypes, int narg, const char
 bool dmp_bond_kv_init(struct DmpBondKV *p, int ghost_velocity, struct DmpError *err);
 
 /**
+ * The time-step check at `run`: 1 and a message in `warning` when `dt` exceeds the spring's or
+ * the dashpot's stability limit; `mass_min` (nbondtypes + 1 entries) the smallest mass of an
+ * atom with a bond of each type over all ranks (+inf for none); 0 when within, -1 on failure.
+ */
+int dmp_bond_kv_dt_check(struct DmpBondKV *p, int nbondtypes, const double *mass_min, double dt, struct DmpError *warning, struct DmpError *err);
+
+/**
  * The coefficients of bond type `btype` (false, outputs untouched, if it is not set).
  */
 bool dmp_bond_kv_coefficients(const struct DmpBondKV *p, int btype, double *k, double *r0, double *b);
@@ -315,7 +336,7 @@ bool dmp_heatgasliquid_rho_min(struct DmpHeatGasLiquid *p, const struct DmpAtoms
  * explicit-diffusion estimate (from the global per-type `rho_min` and the per-type `mass`,
  * ntypes + 1 entries each), 0 when it does not, -1 and `err` on failure.
  */
-int dmp_heatgasliquid_dt_check(struct DmpHeatGasLiquid *p, int ntypes, const double *rho_min, const double *mass, double dt, struct DmpError *warning, struct DmpError *err);
+int dmp_heatgasliquid_dt_check(struct DmpHeatGasLiquid *p, int ntypes, const double *rho_min, const double *mass, double dt, int dimension, struct DmpError *warning, struct DmpError *err);
 
 /**
  * One evaluation: adds the heat exchange to `desph`; `cutsq` the style's (ntypes+1)² squared

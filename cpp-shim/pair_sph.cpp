@@ -6,12 +6,16 @@
 #include "viscosity_command.h"
 
 #include "atom.h"
+#include "comm.h"
 #include "domain.h"
 #include "error.h"
 #include "force.h"
 #include "memory.h"
+#include "update.h"
 
 #include <cstring>
+#include <mpi.h>
+#include <vector>
 
 using namespace LAMMPS_NS;
 using namespace dmp;
@@ -73,6 +77,22 @@ void PairSPH::init_style()
   DmpError err;
   check(dmp_pair_init(core, viscosity_rules(lmp), &err), err);
   compat::request_neighbor_list(this, neighbor, instance_me);
+  check_timestep();
+}
+
+// warn (from rank 0) when the time step exceeds the scene's acoustic, viscous or diffusion
+// limit, which needs per-type extremes of the sound speed, density and viscosity over all ranks
+void PairSPH::check_timestep()
+{
+  int n = 3 * (atom->ntypes + 1);
+  std::vector<double> local(n), global(n);
+  DmpAtoms a = atoms_view(atom);
+  DmpError err, warning;
+  check(dmp_pair_type_stats(core, &a, local.data(), &err), err, false);
+  MPI_Allreduce(local.data(), global.data(), n, MPI_DOUBLE, MPI_MAX, world);
+  int warned = dmp_pair_dt_check(core, atom->ntypes, global.data(), update->dt, domain->dimension, &warning, &err);
+  check(warned >= 0, err);
+  if (warned == 1 && comm->me == 0) error->warning(FLERR, warning.text);
 }
 
 void *PairSPH::extract(const char *str, int &dim)

@@ -37,6 +37,7 @@ class PairSPH : public LAMMPS_NS::Pair {
   const char *name;    // "pair_style sph/..."
   void allocate();
   void check(bool ok, const DmpError &err, bool all = true);
+  void check_timestep();
 };
 
 }    // namespace dmp

@@ -93,7 +93,8 @@ void PairSPHHeatGasLiquid::check_timestep()
   DmpError err, warning;
   check(dmp_heatgasliquid_rho_min(core, &a, local.data(), &err), err, false);
   MPI_Allreduce(local.data(), global.data(), n1, MPI_DOUBLE, MPI_MIN, world);
-  int warned = dmp_heatgasliquid_dt_check(core, atom->ntypes, global.data(), atom->mass, update->dt, &warning, &err);
+  int warned = dmp_heatgasliquid_dt_check(core, atom->ntypes, global.data(), atom->mass, update->dt,
+                                          domain->dimension, &warning, &err);
   check(warned >= 0, err);
   if (warned == 1 && comm->me == 0) error->warning(FLERR, warning.text);
 }

@@ -354,6 +354,51 @@ pub extern "C" fn dmp_pair_compute(
     })
 }
 
+/// Per type (ntypes + 1 rows of 3 doubles in `out`), over this rank's owned atoms: the largest
+/// sound speed the style uses, −(the smallest density), the largest μ/ρ of atoms with a
+/// viscosity law; −∞ where there are none. For the caller's MPI_MAX and [`dmp_pair_dt_check`].
+#[no_mangle]
+pub extern "C" fn dmp_pair_type_stats(p: *mut DmpPair, atoms: *const DmpAtoms, out: *mut f64, err: *mut DmpError) -> bool {
+    guard(err, || {
+        let pair = pair_ref(p)?;
+        // SAFETY: the shim passes a valid struct for the duration of the call.
+        let a = unsafe { &*atoms };
+        let out = slice_mut(out as *mut [f64; 3], a.ntypes.max(0) as usize + 1);
+        pair.local_type_stats(&particles(a), out);
+        Ok(())
+    })
+}
+
+/// The time-step check at `run` from the global per-type `stats` of [`dmp_pair_type_stats`]:
+/// 1 and a message in `warning` when `dt` exceeds a limit of the scene (acoustic, viscous or heat
+/// diffusion) and that warning was not given before, 0 when not, -1 and `err` on failure.
+#[no_mangle]
+pub extern "C" fn dmp_pair_dt_check(
+    p: *mut DmpPair,
+    ntypes: c_int,
+    stats: *const f64,
+    dt: f64,
+    dimension: c_int,
+    warning: *mut DmpError,
+    err: *mut DmpError,
+) -> c_int {
+    let mut warned = false;
+    let ok = guard(err, || {
+        let pair = pair_ref(p)?;
+        let stats = slice(stats as *const [f64; 3], ntypes.max(0) as usize + 1);
+        if let Some(msg) = pair.dt_check(stats, dt, dimension == 3) {
+            write_error(warning, &msg);
+            warned = true;
+        }
+        Ok(())
+    });
+    if !ok {
+        -1
+    } else {
+        warned as c_int
+    }
+}
+
 /// `sph/rhosum`: 1 if the density of the owned atoms was recomputed, 0 if not, -1 on error.
 /// Over a half list; with `newton` the ghosts' rho then hold sums for their owners (reverse
 /// communication with [`dmp_unpack_add`]). Atoms with `mask & frozen != 0` (`fix
@@ -702,6 +747,34 @@ pub extern "C" fn dmp_bond_kv_init(p: *mut DmpBondKV, ghost_velocity: c_int, err
     guard(err, || bond_kv_ref(p)?.init(ghost_velocity != 0))
 }
 
+/// The time-step check at `run`: 1 and a message in `warning` when `dt` exceeds the spring's or
+/// the dashpot's stability limit; `mass_min` (nbondtypes + 1 entries) the smallest mass of an
+/// atom with a bond of each type over all ranks (+inf for none); 0 when within, -1 on failure.
+#[no_mangle]
+pub extern "C" fn dmp_bond_kv_dt_check(
+    p: *mut DmpBondKV,
+    nbondtypes: c_int,
+    mass_min: *const f64,
+    dt: f64,
+    warning: *mut DmpError,
+    err: *mut DmpError,
+) -> c_int {
+    let mut warned = false;
+    let ok = guard(err, || {
+        let kv = bond_kv_ref(p)?;
+        if let Some(msg) = kv.dt_check(slice(mass_min, nbondtypes.max(0) as usize + 1), dt) {
+            write_error(warning, &msg);
+            warned = true;
+        }
+        Ok(())
+    });
+    if !ok {
+        -1
+    } else {
+        warned as c_int
+    }
+}
+
 /// The coefficients of bond type `btype` (false, outputs untouched, if it is not set).
 #[no_mangle]
 pub extern "C" fn dmp_bond_kv_coefficients(p: *const DmpBondKV, btype: c_int, k: *mut f64, r0: *mut f64, b: *mut f64) -> bool {
@@ -905,6 +978,7 @@ pub extern "C" fn dmp_heatgasliquid_dt_check(
     rho_min: *const f64,
     mass: *const f64,
     dt: f64,
+    dimension: c_int,
     warning: *mut DmpError,
     err: *mut DmpError,
 ) -> c_int {
@@ -912,7 +986,7 @@ pub extern "C" fn dmp_heatgasliquid_dt_check(
     let ok = guard(err, || {
         let hgl = heatgasliquid_ref(p)?;
         let n1 = ntypes.max(0) as usize + 1;
-        if let Some(msg) = hgl.dt_warning(slice(rho_min, n1), slice(mass, n1), dt) {
+        if let Some(msg) = hgl.dt_warning(slice(rho_min, n1), slice(mass, n1), dt, dimension == 3) {
             write_error(warning, &msg);
             warned = true;
         }

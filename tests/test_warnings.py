@@ -91,5 +91,80 @@ run             2
         r = run_ok(self, self.DECK.format(moving="fluid"), "once")
         self.assertEqual([l for l in warnings(r) if "integrate" in l], [])
 
+
+class TimeStepLimits(unittest.TestCase):
+    """Each limit warns once when dt exceeds it (two runs, one warning) and not below it."""
+
+    PAIR = BOX_2D + """
+{style}
+fix             1 all sph
+fix             2 all enforce2d
+timestep        {dt}
+run             2
+run             2
+"""
+
+    def limit_warnings(self, deck, label, np=1):
+        r = run_ok(self, deck, label, np=np)
+        return [l for l in warnings(r) if "timestep" in l and "exceeds" in l]
+
+    def check(self, style, over, under, expect, label):
+        w = self.limit_warnings(self.PAIR.format(style=style, dt=over), label + "-over", np=2)
+        self.assertEqual(len(w), 1, w)
+        self.assertIn(expect, w[0])
+        self.assertEqual(self.limit_warnings(self.PAIR.format(style=style, dt=under), label + "-under"), [])
+
+    def test_acoustic(self):
+        # 0.125 h/c = 0.125 * 1.5 / 10
+        self.check("pair_style sph/taitwater\npair_coeff * * 1.0 10.0 0.1 1.5", 0.02, 0.018,
+                   "pair_style sph/taitwater: timestep 0.02 exceeds the acoustic limit dt < 0.125 h/c = 0.01875 "
+                   "(type 1: h = 1.5, c = 10) by a factor 1.06667", "acoustic")
+
+    def test_viscous_morris(self):
+        # 0.04 h^2/nu = 0.04 * 2.25 / 5 (mu = 5, rho = 1); the acoustic limit 0.1875 is far
+        self.check("pair_style sph/taitwater/morris\npair_coeff * * 1.0 1.0 5.0 1.5", 0.02, 0.017,
+                   "exceeds the viscous limit dt < 0.04 h^2/nu = 0.018 (type 1: h = 1.5, nu = mu/rho = 5) by a factor 1.11111",
+                   "viscous")
+
+    def test_viscous_law(self):
+        # the law's mu at T = esph/cv = 1: 2.0; Morris form: nu = 2, 0.04 * 2.25 / 2 = 0.045
+        self.check("viscosity constant 2.0\npair_style sph/taitwater/morris\npair_coeff * * 1.0 1.0 0.01 1.5", 0.05, 0.04,
+                   "the viscous limit dt < 0.04 h^2/nu = 0.045 (type 1: h = 1.5, nu = mu/rho of the viscosity law = 2)",
+                   "law")
+
+    def test_heat_conduction(self):
+        # 0.1 h^2/D = 0.1 * 2.25 / 0.5 in 2D
+        self.check("pair_style sph/heatconduction\npair_coeff * * 0.5 1.5", 0.5, 0.4,
+                   "pair_style sph/heatconduction: timestep 0.5 exceeds the heat diffusion limit dt < 0.1 h^2/D = 0.45 "
+                   "(type 1: h = 1.5, D = pair_coeff D = 0.5) by a factor 1.11111", "heat")
+
+    KV = """
+atom_style      bond
+region          box block 0 10 -5 5 -5 5
+create_box      1 box bond/types 1 extra/bond/per/atom 1
+create_atoms    1 single 0.6 0 0 units box
+create_atoms    1 single 9.4 0 0 units box
+mass            1 1.0
+bond_style      kv
+bond_coeff      1 100.0 1.0 {b}
+create_bonds    single/bond 1 1 2
+comm_modify     vel yes
+fix             1 all nve
+timestep        {dt}
+run             2
+run             2
+"""
+
+    def test_kv_spring_and_dashpot(self):
+        # sqrt(m/K) = 0.1, m/b = 0.05 for b = 20 (critical damping)
+        w = self.limit_warnings(self.KV.format(b=20.0, dt=0.06), "kv-dashpot")
+        self.assertEqual(len(w), 1, w)
+        self.assertIn("bond_style kv: timestep 0.06 exceeds the dashpot limit dt < m/b = 0.05 "
+                      "(bond type 1: b = 20, m = 1) by a factor 1.2", w[0])
+        w = self.limit_warnings(self.KV.format(b=0.0, dt=0.12), "kv-spring")
+        self.assertEqual(len(w), 1, w)
+        self.assertIn("the spring limit dt < 2/omega0 = sqrt(m/K) = 0.1 (bond type 1: K = 100, m = 1) by a factor 1.2", w[0])
+        self.assertEqual(self.limit_warnings(self.KV.format(b=20.0, dt=0.04), "kv-under"), [])
+
 if __name__ == "__main__":
     unittest.main()

@@ -66,6 +66,8 @@ pub struct KelvinVoigt {
     /// index 0 unused
     coeff: Vec<KvCoeff>,
     set: Vec<bool>,
+    /// the last time-step warning given (each is given once)
+    warned: Option<String>,
 }
 
 impl KelvinVoigt {
@@ -143,6 +145,43 @@ impl KelvinVoigt {
             )));
         }
         Ok(())
+    }
+
+    /// The time-step check at `run`: `mass_min[t]` is the smallest mass of an atom carrying a
+    /// bond of type t (+∞ for none). Velocity Verlet is stable for the spring of two masses m
+    /// while dt < 2/ω₀ = sqrt(m/K) (ω₀ = 2 sqrt(K/m)), and the dashpot, which acts on the
+    /// half-step velocity, as a mass defect b dt (tests/test_bond_kv.py): while dt < m/b. The
+    /// warning names each limit dt exceeds, with its bond type and factor.
+    pub fn dt_warning(&self, mass_min: &[f64], dt: f64) -> Option<String> {
+        use crate::sph::timestep::{g6, tighter, warning, Limit};
+        let (mut spring, mut dashpot) = (None, None);
+        for t in 1..=self.n {
+            let Some(&m) = mass_min.get(t) else { continue };
+            if !self.set[t] || !(m.is_finite() && m > 0.0) {
+                continue;
+            }
+            let c = self.coeff[t];
+            if c.k > 0.0 {
+                let at = format!("bond type {t}: K = {}, m = {}", g6(c.k), g6(m));
+                tighter(&mut spring, Limit { kind: "spring", formula: "2/omega0 = sqrt(m/K)".into(), dt: (m / c.k).sqrt(), at });
+            }
+            if c.b > 0.0 {
+                let at = format!("bond type {t}: b = {}, m = {}", g6(c.b), g6(m));
+                tighter(&mut dashpot, Limit { kind: "dashpot", formula: "m/b".into(), dt: m / c.b, at });
+            }
+        }
+        let limits: Vec<Limit> = spring.into_iter().chain(dashpot).collect();
+        warning(STYLE, dt, &limits)
+    }
+
+    /// [`Self::dt_warning`], given once: None when it is the warning given last.
+    pub fn dt_check(&mut self, mass_min: &[f64], dt: f64) -> Option<String> {
+        let w = self.dt_warning(mass_min, dt)?;
+        if self.warned.as_deref() == Some(w.as_str()) {
+            return None;
+        }
+        self.warned = Some(w.clone());
+        Some(w)
     }
 
     /// One force evaluation over LAMMPS' bond list: adds the forces to `f` and tallies.

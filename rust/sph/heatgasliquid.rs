@@ -27,8 +27,11 @@ pub const DEFAULT_GAMMA: f64 = 1.4;
 pub const DEFAULT_MOLAR_MASS: f64 = 18.0;
 pub const DEFAULT_GAS_CONSTANT: f64 = 8314.33;
 
-/// The coefficient of the explicit-diffusion time-step estimate dt ≲ 0.1 ρ c h²/κ.
-pub const DT_ESTIMATE_FACTOR: f64 = 0.1;
+/// The coefficient C of the explicit-diffusion time-step estimate dt ≲ C ρ c h²/κ: 0.1 in 2D,
+/// 0.09 in 3D, where the measured bound is 0.946–0.973 × 0.1 ρ c h²/κ (see `timestep`).
+pub fn dt_estimate_factor(three_d: bool) -> f64 {
+    super::timestep::diffusion_coefficient(three_d)
+}
 
 // ---------------------------------------------------------------------------------------
 // the physics of one particle and one pair
@@ -416,7 +419,7 @@ impl HeatGasLiquid {
     /// K_ij/2 (κ within a phase; between phases it depends on the mean: the arithmetic one lets
     /// the better conductor drive the poorer one's particles). `rho_min`: per type, the smallest
     /// density (+∞ for a type without atoms). None when no pair has atoms on both sides.
-    pub fn dt_estimate(&self, rho_min: &[f64], mass: &[f64]) -> Option<DtEstimate> {
+    pub fn dt_estimate(&self, rho_min: &[f64], mass: &[f64], three_d: bool) -> Option<DtEstimate> {
         let s = self.settings.as_ref()?;
         let mut best: Option<DtEstimate> = None;
         for i in 1..=self.n {
@@ -432,7 +435,7 @@ impl HeatGasLiquid {
                         continue;
                     }
                     let Some(c) = self.specific_heat(s, a, m) else { continue };
-                    let dt = DT_ESTIMATE_FACTOR * rho * c * h * h / k_half;
+                    let dt = dt_estimate_factor(three_d) * rho * c * h * h / k_half;
                     let better = match best {
                         Some(e) => dt < e.dt,
                         None => true,
@@ -447,8 +450,8 @@ impl HeatGasLiquid {
     }
 
     /// The warning to print at setup when `dt` exceeds [`Self::dt_estimate`].
-    pub fn dt_warning(&self, rho_min: &[f64], mass: &[f64], dt: f64) -> Option<String> {
-        let e = self.dt_estimate(rho_min, mass)?;
+    pub fn dt_warning(&self, rho_min: &[f64], mass: &[f64], dt: f64, three_d: bool) -> Option<String> {
+        let e = self.dt_estimate(rho_min, mass, three_d)?;
         if dt <= e.dt {
             return None;
         }
@@ -468,13 +471,15 @@ impl HeatGasLiquid {
         };
         Some(format!(
             "{STYLE}: timestep {dt} exceeds the explicit heat-conduction estimate \
-             dt < 0.1 rho c h^2/kappa = {} for {side} (rho = {}, c = {}, h = {}, kappa = {}); \
+             dt < {} rho c h^2/kappa = {} for {side} (rho = {}, c = {}, h = {}, kappa = {}) by a factor {}; \
              the exchange becomes unstable near it",
+            dt_estimate_factor(three_d),
             g6(e.dt),
             g6(e.rho),
             g6(e.c),
             g6(e.h),
-            g6(e.kappa)
+            g6(e.kappa),
+            g6(dt / e.dt)
         ))
     }
 

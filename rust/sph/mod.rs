@@ -7,6 +7,7 @@ pub mod heatgasliquid;
 pub mod kernel;
 pub mod loops;
 pub mod pair;
+pub mod timestep;
 pub mod viscosity;
 
 /// LAMMPS keeps special-bond flags in the top two bits of a neighbour index.

@@ -6,6 +6,7 @@ use super::eos::{
 };
 use super::kernel::{KernelKind, Lucy, Wendland, D2, D3};
 use super::loops::{self, AllPairsAtomViscosity, Inviscid, SomePairsAtomViscosity, TypePairViscosity, TypePairs};
+use super::timestep::{self, Limit};
 use super::viscosity::{atom_viscosity, fault_message, ViscosityModel, ViscosityRules};
 use super::{NeighborList, Particles, Rates};
 use crate::args::{Args, Bound, Result, UserError};
@@ -131,6 +132,10 @@ pub struct SphPair {
     law_pair: Vec<bool>,
     /// per atom, what [`AtomViscosity`] reads (μ/(cρ) or μ), refilled every compute
     visc_atom: Vec<f64>,
+    /// the time step and acoustic limit of the last time-step check, for the ρ ≤ 0 error
+    acoustic: Option<(f64, Limit)>,
+    /// the last time-step warning given (so that each is given once)
+    warned: Option<String>,
 }
 
 impl SphPair {
@@ -153,6 +158,8 @@ impl SphPair {
             laws: Vec::new(),
             law_pair: Vec::new(),
             visc_atom: Vec::new(),
+            acoustic: None,
+            warned: None,
         }
     }
 
@@ -410,8 +417,21 @@ impl SphPair {
             }
             let (rho, e) = (p.rho[k], p.esph.get(k).copied().unwrap_or(0.0));
             if !(rho > 0.0 && rho.is_finite() && e.is_finite()) {
+                // a density driven below 0 is the usual sign of a time step beyond the acoustic limit
+                let why = match &self.acoustic {
+                    Some((dt, l)) if rho <= 0.0 => format!(
+                        " (timestep {} against the scene's acoustic limit dt < {} = {} at the start of the run, {}: \
+                         a factor {})",
+                        timestep::g6(*dt),
+                        l.formula,
+                        timestep::g6(l.dt),
+                        l.at,
+                        timestep::g6(dt / l.dt)
+                    ),
+                    _ => String::new(),
+                };
                 return Err(UserError(format!(
-                    "{}: atom {} has density rho = {rho:?} and energy esph = {e:?}; SPH needs a finite rho > 0 and finite esph",
+                    "{}: atom {} has density rho = {rho:?} and energy esph = {e:?}; SPH needs a finite rho > 0 and finite esph{why}",
                     self.kind.label(),
                     p.tag.get(k).copied().unwrap_or(-1),
                 )));
@@ -576,6 +596,94 @@ impl SphPair {
             }
         }
         Err(UserError(format!("{}: lammps-dmp internal error: an atom's viscosity failed a check no atom fails", self.kind.label())))
+    }
+
+    /// Per type, over this rank's owned atoms of the types the style acts on: [the largest
+    /// sound speed the style uses, −(the smallest density), the largest μ/ρ of atoms with a
+    /// viscosity law], −∞ where there are none: what the time-step check needs, for the
+    /// caller's MPI_MAX. Atoms whose state the style cannot use are left to the compute's checks.
+    pub fn local_type_stats(&self, p: &Particles, out: &mut [[f64; 3]]) {
+        out.iter_mut().for_each(|o| *o = [f64::NEG_INFINITY; 3]);
+        for k in 0..p.nlocal.min(p.x.len()) {
+            let t = p.typ[k] as usize;
+            if !self.active.get(t).copied().unwrap_or(false) || t >= out.len() {
+                continue;
+            }
+            let (rho, e) = (p.rho[k], p.esph.get(k).copied().unwrap_or(0.0));
+            if !(rho > 0.0 && rho.is_finite()) {
+                continue;
+            }
+            let c = match self.kind {
+                PairKind::TaitWater | PairKind::TaitWaterMorris | PairKind::NasgLiquid => self.c0[t],
+                PairKind::IdealGas => ideal_gas_state(rho, e, p.mass[t]).1,
+                PairKind::Lj => lennard_jones_state(rho, e / p.cv.get(k).copied().unwrap_or(f64::NAN)).1,
+                PairKind::RhoSum | PairKind::HeatConduction => f64::NEG_INFINITY,
+            };
+            let o = &mut out[t];
+            if c.is_finite() {
+                o[0] = o[0].max(c);
+            }
+            o[1] = o[1].max(-rho);
+            if let Some(Some(law)) = self.laws.get(t) {
+                if let Ok(mu) = atom_viscosity(law, e, p.cv.get(k).copied().unwrap_or(f64::NAN)) {
+                    o[2] = o[2].max(mu / rho);
+                }
+            }
+        }
+    }
+
+    /// The scene's time-step limits from the global per-type stats of
+    /// [`Self::local_type_stats`]: acoustic 0.125 h/c for the force styles, and the diffusion
+    /// limits of the viscous term, 0.04 h²/ν (ν = μ/ρ: the Morris viscosity, the atoms' laws, or
+    /// α c h/8 for the Monaghan α, the paper's equivalence), or of heat conduction, C h²/D,
+    /// each over the type pairs with atoms on both sides.
+    pub fn dt_limits(&self, stats: &[[f64; 3]], three_d: bool) -> Vec<Limit> {
+        let (mut acoustic, mut diffusion) = (None, None);
+        let cd = timestep::diffusion_coefficient(three_d);
+        let force = !matches!(self.kind, PairKind::RhoSum | PairKind::HeatConduction);
+        for i in 1..=self.n {
+            for j in i..=self.n {
+                let k = self.idx(i, j);
+                let (Some(si), Some(sj)) = (stats.get(i), stats.get(j)) else { continue };
+                if !self.set[k] || !(si[1].is_finite() && sj[1].is_finite()) {
+                    continue;
+                }
+                let (h, param) = (self.cut[k], self.param[k]);
+                let c = si[0].max(sj[0]);
+                let rho_min = (-si[1]).min(-sj[1]);
+                let pair = if i == j { format!("type {i}") } else { format!("types {i} and {j}") };
+                if force && c > 0.0 {
+                    let at = format!("{pair}: h = {}, c = {}", timestep::g6(h), timestep::g6(c));
+                    timestep::tighter(&mut acoustic, Limit { kind: "acoustic", formula: format!("{} h/c", timestep::ACOUSTIC), dt: timestep::ACOUSTIC * h / c, at });
+                }
+                let (kind, nu, what) = match self.kind {
+                    PairKind::RhoSum => continue,
+                    PairKind::HeatConduction => ("heat diffusion", param, "pair_coeff D"),
+                    _ if self.law_pair.get(k).copied().unwrap_or(false) => ("viscous", si[2].max(sj[2]), "mu/rho of the viscosity law"),
+                    PairKind::TaitWaterMorris => ("viscous", param / rho_min, "mu/rho"),
+                    _ => ("viscous", param * c * h / 8.0, "alpha c h/8"),
+                };
+                if nu > 0.0 && nu.is_finite() {
+                    let (coef, sym) = if kind == "viscous" { (timestep::VISCOUS, "nu") } else { (cd, "D") };
+                    let at = format!("{pair}: h = {}, {sym} = {what} = {}", timestep::g6(h), timestep::g6(nu));
+                    timestep::tighter(&mut diffusion, Limit { kind, formula: format!("{coef} h^2/{sym}"), dt: coef * h * h / nu, at });
+                }
+            }
+        }
+        acoustic.into_iter().chain(diffusion).collect()
+    }
+
+    /// The time-step check at `run`: the warning to give (once per distinct warning) when `dt`
+    /// exceeds a limit of [`Self::dt_limits`]; keeps the acoustic limit for the ρ ≤ 0 error.
+    pub fn dt_check(&mut self, stats: &[[f64; 3]], dt: f64, three_d: bool) -> Option<String> {
+        let limits = self.dt_limits(stats, three_d);
+        self.acoustic = limits.iter().find(|l| l.kind == "acoustic").map(|l| (dt, l.clone()));
+        let w = timestep::warning(&self.kind.label(), dt, &limits)?;
+        if self.warned.as_deref() == Some(w.as_str()) {
+            return None;
+        }
+        self.warned = Some(w.clone());
+        Some(w)
     }
 
     /// Whether any pair of this style uses the atoms' viscosities.

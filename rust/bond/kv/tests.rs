@@ -332,3 +332,19 @@ fn overflowing_bonds_are_refused_or_named() {
     let atoms = BondAtoms { nlocal: 3, x: &x, v: &x, tag: &[7, 8, 9] };
     s.compute(&atoms, &mut f, &[[1, 2, 1]], true, &mut NoTally).unwrap();
 }
+
+/// The time-step warning names the spring's and the dashpot's stability limits it exceeds.
+#[test]
+fn time_step_limits_of_spring_and_dashpot() {
+    let s = style(2, &[&["1", "100", "1.0", "0.0"], &["2", "1", "1.0", "20"]]);
+    let mass = [f64::INFINITY, 1.0, 1.0];
+    // spring: sqrt(m/K) = 0.1 (type 1); dashpot: m/b = 0.05 (type 2)
+    assert_eq!(s.dt_warning(&mass, 0.04), None);
+    let w = s.dt_warning(&mass, 0.06).unwrap();
+    assert!(w.contains("the dashpot limit dt < m/b = 0.05 (bond type 2: b = 20, m = 1) by a factor 1.2"), "{w}");
+    assert!(!w.contains("spring"), "{w}");
+    let w = s.dt_warning(&mass, 0.2).unwrap();
+    assert!(w.contains("the spring limit dt < 2/omega0 = sqrt(m/K) = 0.1 (bond type 1: K = 100, m = 1) by a factor 2"), "{w}");
+    // a bond type no atom carries has no limit
+    assert_eq!(s.dt_warning(&[f64::INFINITY; 3], 10.0), None);
+}

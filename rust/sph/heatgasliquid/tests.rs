@@ -238,29 +238,33 @@ fn time_step_estimate() {
     let mass = [0.0, 2.0, 1.0];
     let mut rho = vec![f64::INFINITY; 3];
     rho[1] = 1000.0;
-    let e = p.dt_estimate(&rho, &mass).unwrap();
+    let e = p.dt_estimate(&rho, &mass, false).unwrap();
     assert_relative_eq!(e.dt, 0.1 * 1000.0 * (0.01 / 2.0) * 0.25 / 0.6, max_relative = 1e-15);
     assert_eq!((e.itype, e.jtype), (1, 1));
-    assert!(p.dt_warning(&rho, &mass, 0.99 * e.dt).is_none());
-    let w = p.dt_warning(&rho, &mass, 1.01 * e.dt).unwrap();
+    assert!(p.dt_warning(&rho, &mass, 0.99 * e.dt, false).is_none());
+    let w = p.dt_warning(&rho, &mass, 1.01 * e.dt, false).unwrap();
     assert!(w.starts_with("pair_style sph/heatgasliquid: timestep"), "{w}");
-    assert!(w.contains(&g6(e.dt)), "{w}");
+    assert!(w.contains(&g6(e.dt)) && w.contains("dt < 0.1 rho c h^2/kappa") && w.contains("by a factor 1.01"), "{w}");
+    // 3D: the measured bound is 0.946 of 0.1 rho c h^2/kappa on a lattice (h = 2 dx): 0.09
+    let e3 = p.dt_estimate(&rho, &mass, true).unwrap();
+    assert_relative_eq!(e3.dt, 0.9 * e.dt, max_relative = 1e-15);
+    assert!(p.dt_warning(&rho, &mass, 0.95 * e.dt, true).unwrap().contains("dt < 0.09 rho c h^2/kappa"));
     assert_eq!((g6(0.0104167), g6(123456.7), g6(1.5e-7), g6(2.0)), ("0.0104167".into(), "123457".into(), "1.5e-7".into(), "2".into()));
     // no atoms: no estimate
-    assert!(p.dt_estimate(&[f64::INFINITY; 3], &mass).is_none());
+    assert!(p.dt_estimate(&[f64::INFINITY; 3], &mass, false).is_none());
 
     // liquid next to gas: the gas side with K/2; the arithmetic mean makes it much smaller
     let coeffs: &[&[&str]] = &[&["*", "*", "0.5"]];
     let rho = [f64::INFINITY, 1000.0, 0.6];
     let mass = [0.0, 1e-3, 6e-7];
     let cg = 8314.33 / (18.0 * 0.4);
-    let ar = style(&TWO_PHASES, 2, coeffs).dt_estimate(&rho, &mass).unwrap();
-    let hm = style(&with(&["mean", "harmonic"]), 2, coeffs).dt_estimate(&rho, &mass).unwrap();
+    let ar = style(&TWO_PHASES, 2, coeffs).dt_estimate(&rho, &mass, false).unwrap();
+    let hm = style(&with(&["mean", "harmonic"]), 2, coeffs).dt_estimate(&rho, &mass, false).unwrap();
     assert_eq!((ar.itype, ar.jtype), (2, 1));
     assert_relative_eq!(ar.dt, 0.1 * 0.6 * cg * 0.25 / (0.5 * 0.65), max_relative = 1e-14);
     assert_relative_eq!(hm.dt, 0.1 * 0.6 * cg * 0.25 / (2.0 * 0.6 * 0.05 / 0.65), max_relative = 1e-14);
     assert!(ar.dt < hm.dt);
-    let w = style(&TWO_PHASES, 2, coeffs).dt_warning(&rho, &mass, 1e3).unwrap();
+    let w = style(&TWO_PHASES, 2, coeffs).dt_warning(&rho, &mass, 1e3, false).unwrap();
     assert!(w.contains("type 2 (gas) next to type 1 (liquid), K_ij/2 with mean arithmetic"), "{w}");
 }
 

@@ -258,6 +258,17 @@ void dmp_viscosity_free(struct DmpViscosity *v);
 bool dmp_viscosity_command(struct DmpViscosity *v, int ntypes, int narg, const char *const *arg, struct DmpError *err);
 
 /**
+ * The commands behind the laws as text (one per line) into `buf` (`cap` bytes, NUL-terminated
+ * when it fits); returns the text's length without the NUL (write nothing if `cap` is too small).
+ */
+int dmp_viscosity_text(const struct DmpViscosity *v, char *buf, int cap);
+
+/**
+ * Replace the laws with those of `text` (from [`dmp_viscosity_text`], read from a restart file).
+ */
+bool dmp_viscosity_restore(struct DmpViscosity *v, int ntypes, const char *text, struct DmpError *err);
+
+/**
  * `compute sph/viscosity/atom`: μ of the `nlocal` owned atoms into `out`, 0 outside the group
  * `groupbit` or where no law applies (`v` null: no `viscosity` command was given).
  */

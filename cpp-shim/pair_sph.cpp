@@ -75,7 +75,7 @@ void PairSPH::init_style()
   if (!heat) require_mass_length_time_units(lmp, name);
   if (!atom->mass) error->all(FLERR, std::string(name) + " requires per-type masses");
   DmpError err;
-  check(dmp_pair_init(core, viscosity_rules(lmp), &err), err);
+  check(dmp_pair_init(core, viscosity_rules_at_init(lmp), &err), err);
   compat::request_neighbor_list(this, neighbor, instance_me);
   check_timestep();
 }

@@ -20,6 +20,10 @@ LAMMPS_NS::Command *create_viscosity_command(LAMMPS_NS::LAMMPS *lmp);
 // the `viscosity` commands given to this instance so far; null when there were none
 const DmpViscosity *viscosity_rules(LAMMPS_NS::LAMMPS *lmp);
 
+// the same at a pair style's init: restores the laws of a restart file when the deck gave no
+// viscosity command, and makes sure the next write_restart stores them
+const DmpViscosity *viscosity_rules_at_init(LAMMPS_NS::LAMMPS *lmp);
+
 // forget them (the instance's registries were rebuilt: a new instance or `clear`)
 void forget_viscosity(LAMMPS_NS::LAMMPS *lmp);
 

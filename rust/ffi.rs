@@ -646,6 +646,38 @@ pub extern "C" fn dmp_viscosity_command(
     })
 }
 
+/// The commands behind the laws as text (one per line) into `buf` (`cap` bytes, NUL-terminated
+/// when it fits); returns the text's length without the NUL (write nothing if `cap` is too small).
+#[no_mangle]
+pub extern "C" fn dmp_viscosity_text(v: *const DmpViscosity, buf: *mut c_char, cap: c_int) -> c_int {
+    // SAFETY: null or a live handle from dmp_viscosity_new, not mutated during this call.
+    let Some(rules) = (unsafe { v.as_ref() }) else { return 0 };
+    let text = rules.0.to_text();
+    let out = slice_mut(buf, cap.max(0) as usize);
+    if out.len() > text.len() {
+        for (d, s) in out.iter_mut().zip(text.as_bytes()) {
+            *d = *s as c_char;
+        }
+        out[text.len()] = 0;
+    }
+    text.len() as c_int
+}
+
+/// Replace the laws with those of `text` (from [`dmp_viscosity_text`], read from a restart file).
+#[no_mangle]
+pub extern "C" fn dmp_viscosity_restore(v: *mut DmpViscosity, ntypes: c_int, text: *const c_char, err: *mut DmpError) -> bool {
+    guard(err, || {
+        let rules = &mut handle(v, "viscosity")?.0;
+        if text.is_null() {
+            return Err(UserError("lammps-dmp: no viscosity restart text".into()));
+        }
+        // SAFETY: LAMMPS passes the NUL-terminated state it read from the restart file.
+        let t = unsafe { CStr::from_ptr(text) }.to_str().map_err(|_| UserError("viscosity: restart text is not UTF-8".into()))?;
+        *rules = ViscosityRules::from_text(ntypes.max(0) as usize, t)?;
+        Ok(())
+    })
+}
+
 /// `compute sph/viscosity/atom`: μ of the `nlocal` owned atoms into `out`, 0 outside the group
 /// `groupbit` or where no law applies (`v` null: no `viscosity` command was given).
 #[no_mangle]

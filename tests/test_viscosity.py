@@ -263,6 +263,83 @@ class ConstantLawWithoutTemperature(unittest.TestCase):
         self.assertNotEqual(law.thermo(), other.thermo())
 
 
+RESTART_FIRST = """
+dimension       2
+atom_style      sph
+lattice         sq 1.0
+region          box block 0 8 0 8 -0.5 0.5
+create_box      2 box
+create_atoms    1 box
+region          upper block INF INF 4 INF INF INF
+set             region upper type 2
+mass            * 1.0
+set             group all sph/rho 1.0
+variable        e0 atom 280.0+40.0*x/lx
+set             group all sph/e v_e0
+displace_atoms  all random 0.05 0.05 0.0 4417 units lattice
+velocity        all create 0.05 9931 dist gaussian loop geom
+viscosity       arrhenius 1.83e-4 1879.9 type 1
+viscosity       sutherland 1.458e-6 110.4 type 2
+""" + "{pair}" + """
+run             10
+write_restart   laws.restart
+run             10
+"""
+
+RESTART_SECOND = """
+read_restart    laws.restart
+{laws}
+""" + "{pair}" + """
+run             10
+"""
+
+RESTART_PAIR = """
+pair_style      sph/taitwater/morris
+pair_coeff      * * 1.0 1.0 0.05 1.5
+fix             1 all sph
+fix             2 all enforce2d
+compute         mu all sph/viscosity/atom
+compute         musum all reduce sum c_mu
+thermo_style    custom step ke c_musum
+thermo_modify   format float %.17g norm no
+thermo          5
+timestep        0.005
+"""
+
+
+class LawsInRestartFiles(unittest.TestCase):
+    """write_restart stores the viscosity laws; a deck that reads the file and gives only
+    pair_style, pair_coeff and run continues with them (the log says so), step for step as the
+    run that was not interrupted; viscosity commands given after read_restart replace them."""
+
+    def run_in(self, deck, cwd, label):
+        r = lmptest.run(deck, cwd=cwd)
+        self.assertEqual(r.rc, 0, f"{label}: exit {r.rc}\n" + r.output[-3000:])
+        self.assertEqual(r.errors(), [], label)
+        return r
+
+    def test_restarted_run_continues_with_its_laws(self):
+        d = lmptest.workdir("viscosity-restart")
+        run_ok = lambda _self, deck, cwd, label: self.run_in(deck, cwd, label)  # noqa: E731
+        first = run_ok(self, RESTART_FIRST.replace("{pair}", RESTART_PAIR), cwd=d, label="first")
+        second = run_ok(self, RESTART_SECOND.replace("{pair}", RESTART_PAIR).replace("{laws}", ""), cwd=d, label="second")
+        self.assertIn("viscosity: laws restored from the restart file: arrhenius 1.83e-4 1879.9 type 1;"
+                      "sutherland 1.458e-6 110.4 type 2", second.stdout)
+        want = [row for row in first.thermo() if row[0] > 10]
+        got = [row for row in second.thermo() if row[0] > 10]
+        self.assertEqual(len(want), 2)
+        self.assertGreater(want[-1][2], 0.0)
+        self.assertEqual([r[0] for r in got], [r[0] for r in want])
+        # not bit for bit: the neighbour lists built after read_restart sum the pairs in another order
+        for col in (1, 2):
+            self.assertLess(lmptest.max_rel_diff([r[col] for r in got], [r[col] for r in want]), 1e-12)
+        # the deck's own commands win over the file's
+        third = run_ok(self, RESTART_SECOND.replace("{pair}", RESTART_PAIR).replace("{laws}", "viscosity constant 0.5"),
+                       cwd=d, label="third")
+        self.assertIn("the deck's viscosity commands replace the laws of the restart file", third.stdout)
+        self.assertEqual(third.thermo()[-1][2], 0.5 * 64)
+
+
 WALL_DECK = """
 dimension       2
 atom_style      sph

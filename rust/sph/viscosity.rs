@@ -129,6 +129,8 @@ struct Rule {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ViscosityRules {
     rules: Vec<Rule>,
+    /// the commands that made `rules`, one per line (what a restart file stores)
+    commands: Vec<String>,
 }
 
 const LABEL: &str = "viscosity";
@@ -188,9 +190,27 @@ impl ViscosityRules {
         };
         if model.is_none() && range.is_none() {
             self.rules.clear(); // `viscosity none`: back to the pair coefficients everywhere
+            self.commands.clear();
         }
         self.rules.push(Rule { lo, hi, model, range: text.to_string() });
+        self.commands.push(words.join(" "));
         Ok(())
+    }
+
+    /// The commands that made these rules, one per line: the text a restart file stores.
+    pub fn to_text(&self) -> String {
+        self.commands.join("\n")
+    }
+
+    /// Rules from [`Self::to_text`], replayed as commands (type ranges checked against `ntypes`).
+    pub fn from_text(ntypes: usize, text: &str) -> Result<Self> {
+        let mut r = ViscosityRules::new();
+        for line in text.lines().filter(|l| !l.trim().is_empty()) {
+            let words: Vec<&str> = line.split_whitespace().collect();
+            r.command(ntypes, &words)
+                .map_err(|e| UserError(format!("{LABEL}: the laws stored in the restart file do not apply: {}", e.0)))?;
+        }
+        Ok(r)
     }
 
     /// The law of each type 1..=ntypes (index 0 unused), or an error for a range beyond ntypes.

@@ -135,3 +135,20 @@ fn constant_law_needs_no_temperature() {
     }
     assert!(ViscosityModel::Arrhenius { c1: 1.0, c2: 1.0 }.reads_temperature());
 }
+
+/// The commands round-trip through the text a restart file stores, to the same rules.
+#[test]
+fn rules_round_trip_through_restart_text() {
+    let r = rules(&["Arrhenius 1.83e-4 1879.9", "sutherland 1.458e-6 110.4 type 2*3", "none type 3"], 4).unwrap();
+    let text = r.to_text();
+    assert_eq!(text, "Arrhenius 1.83e-4 1879.9\nsutherland 1.458e-6 110.4 type 2*3\nnone type 3");
+    let back = ViscosityRules::from_text(4, &text).unwrap();
+    assert_eq!(back, r);
+    assert_eq!(back.resolve(4).unwrap(), r.resolve(4).unwrap());
+    // `viscosity none` forgets what came before, in the text too
+    let r = rules(&["Arrhenius 1 2", "none", "constant 3"], 2).unwrap();
+    assert_eq!(r.to_text(), "none\nconstant 3");
+    // a restart into a box with fewer types names the problem
+    let e = ViscosityRules::from_text(1, "constant 1 type 2").unwrap_err().0;
+    assert!(e.contains("the laws stored in the restart file do not apply"), "{e}");
+}

@@ -365,6 +365,15 @@ extern void dmp_shim_atom_constructed(void *atom, void *lmp, int complete);
 
 extern int dmp_shim_register(void *lmp);
 
+extern int dmp_shim_errors_to_stderr(void *lmp);
+
+/**
+ * For a LAMMPS instance created without a screen (`-screen none`): give it one that passes
+ * `ERROR` lines to stderr and drops the rest, so that an error that ends the process is seen.
+ * 1 if installed, 0 if the instance has a screen, -1 on failure.
+ */
+int dmp_errors_to_stderr(void *lmp);
+
 /**
  * Interposes `LAMMPS_NS::Input::file()` when preloaded into the stock `lmp` (bin/lmp-dmp):
  * registers every style of the package, then runs the real input loop.

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <mpi.h>
 #include <string>
+#include <sys/types.h>
 
 using namespace LAMMPS_NS;
 
@@ -119,4 +120,50 @@ void check_outcome(LAMMPS *lmp, bool ok, const DmpError &err, bool same_everywhe
     lmp->error->all(FLERR, err.text);
 }
 
+// A screen for an instance that has none (-screen none): lines that start with "ERROR" go to
+// stderr, everything else is dropped. Without it an error in such an instance (Python's
+// lammps.lammps(cmdargs=["-log", "none", "-screen", "none"])) ends the process silently.
+namespace {
+struct ErrorFilter {
+  std::string line;
+};
+
+ssize_t filter_write(void *cookie, const char *buf, size_t size)
+{
+  auto *f = static_cast<ErrorFilter *>(cookie);
+  for (size_t k = 0; k < size; k++) {
+    f->line += buf[k];
+    if (buf[k] != '\n') continue;
+    if (f->line.compare(0, 5, "ERROR") == 0) fputs(f->line.c_str(), stderr);
+    f->line.clear();
+  }
+  return size;
+}
+
+int filter_close(void *cookie)
+{
+  auto *f = static_cast<ErrorFilter *>(cookie);
+  if (f->line.compare(0, 5, "ERROR") == 0) fprintf(stderr, "%s\n", f->line.c_str());
+  fflush(stderr);
+  delete f;
+  return 0;
+}
+}    // namespace
+
+int errors_to_stderr(LAMMPS *lmp)
+{
+  if (lmp->screen) return 0;
+  cookie_io_functions_t io = {nullptr, filter_write, nullptr, filter_close};
+  FILE *fp = fopencookie(new ErrorFilter, "w", io);
+  if (!fp) return -1;
+  setvbuf(fp, nullptr, _IOLBF, 0);
+  lmp->screen = fp;
+  return 1;
+}
+
 }    // namespace dmp
+
+extern "C" int dmp_shim_errors_to_stderr(void *lmp)
+{
+  return lmp ? dmp::errors_to_stderr(static_cast<LAMMPS *>(lmp)) : -1;
+}

@@ -44,6 +44,10 @@ void error_all_if_any(LAMMPS_NS::LAMMPS *lmp, bool ok, const DmpError &err);
 // error is collective and rank 0's log keeps what it wrote. Every rank must call it.
 void check_outcome(LAMMPS_NS::LAMMPS *lmp, bool ok, const DmpError &err, bool same_everywhere);
 
+// For an instance without a screen (-screen none): a screen that passes ERROR lines to stderr
+// and drops the rest. Returns 1 if installed, 0 if the instance has a screen, -1 on failure.
+int errors_to_stderr(LAMMPS_NS::LAMMPS *lmp);
+
 }    // namespace dmp
 
 #endif

@@ -1066,6 +1066,19 @@ extern "C" {
     fn dmp_shim_lammps_create(lmp: *mut c_void);
     fn dmp_shim_atom_constructed(atom: *mut c_void, lmp: *mut c_void, complete: c_int);
     fn dmp_shim_register(lmp: *mut c_void) -> c_int;
+    fn dmp_shim_errors_to_stderr(lmp: *mut c_void) -> c_int;
+}
+
+/// For a LAMMPS instance created without a screen (`-screen none`): give it one that passes
+/// `ERROR` lines to stderr and drops the rest, so that an error that ends the process is seen.
+/// 1 if installed, 0 if the instance has a screen, -1 on failure.
+#[no_mangle]
+pub extern "C" fn dmp_errors_to_stderr(lmp: *mut c_void) -> c_int {
+    if lmp.is_null() {
+        return -1;
+    }
+    // SAFETY: lmp is a live LAMMPS instance.
+    unsafe { dmp_shim_errors_to_stderr(lmp) }
 }
 
 /// The LAMMPS plugin entry point (`plugin load`).

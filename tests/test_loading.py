@@ -416,5 +416,74 @@ print(json.dumps(res))
             self.assertNotIn("went_on", out)
 
 
+    def test_instances_accepted_and_refused(self):
+        # a lammps.lammps, or a PyLammps/IPyLammps through its .lmp; anything else is a
+        # TypeError saying what is wanted (a bare address used to crash the process)
+        _, out = self.python("""
+import ctypes
+res = {}
+for what, obj in [("int", 12345), ("str", "lmp"), ("none", None), ("pointer", ctypes.c_void_p(12345))]:
+    try:
+        lammps_dmp.load(obj)
+        res[what] = None
+    except TypeError as e:
+        res[what] = str(e)
+for cls in ("PyLammps", "IPyLammps"):
+    L = getattr(lammps, cls)(cmdargs=["-log", "none", "-screen", "none"])
+    res[cls] = [lammps_dmp.load(L) > 0, L.lmp.has_style("pair", "sph/taitwater")]
+    L.close()
+print(json.dumps(res))
+""")
+        for what in ("int", "str", "none", "pointer"):
+            self.assertIsNotNone(out[what], what)
+            self.assertIn("lammps_dmp.load expects a lammps.lammps instance (or a lammps.PyLammps or "
+                          "lammps.IPyLammps, whose .lmp is used), got", out[what])
+        self.assertEqual(out["PyLammps"], [True, True])
+        self.assertEqual(out["IPyLammps"], [True, True])
+
+    def test_an_error_with_screen_none_reaches_stderr(self):
+        for line, expect in (("pair_style sph/taitwater extra",
+                              "ERROR: pair_style sph/taitwater: pair_style expects 0 or 2 arguments"),
+                             ("no_such_command", "ERROR: Unknown command: no_such_command")):
+            with self.subTest(line=line):
+                r = run_python(PY_PRELUDE + """
+lmp = lammps.lammps(cmdargs=["-log", "none", "-screen", "none"])
+lammps_dmp.load(lmp)
+lmp.command("atom_style sph")
+print("BEFORE")
+lmp.command(%r)
+""" % line)
+                self.assertEqual(r.rc, 1, r.output[-2000:])
+                self.assertIn(expect, r.stderr)
+                # the rest of the screen output stays dropped
+                self.assertNotIn("LAMMPS (", r.output)
+                self.assertEqual(r.stdout.strip(), "BEFORE")
+
+    def test_unversioned_liblammps_falls_back_to_the_versioned_one(self):
+        # Debian 12's python3-lammps opens liblammps.so, which only liblammps-dev ships; after
+        # `import lammps_dmp` it falls back to liblammps.so.0 (on this machine, which has
+        # liblammps-dev, a stand-in for ctypes' CDLL shows the fallback; tests/test_fresh_root.py
+        # checks a machine without it)
+        _, out = self.python("""
+import lammps.core
+calls = []
+def fake(name, *a, **k):
+    calls.append(name)
+    if name != "liblammps.so.0":
+        raise OSError(name + ": cannot open shared object file")
+    return "opened " + name
+f = lammps_dmp._versioned_library_fallback(fake)
+res = {"patched": getattr(lammps.core.CDLL, "lammps_dmp_fallback", False), "opened": f("liblammps.so")}
+try:
+    f("libother.so")
+except OSError as e:
+    res["other"] = str(e)
+res["calls"] = calls
+print(json.dumps(res))
+""")
+        self.assertEqual(out, {"patched": True, "opened": "opened liblammps.so.0",
+                               "other": "libother.so: cannot open shared object file",
+                               "calls": ["liblammps.so", "liblammps.so.0", "libother.so"]})
+
 if __name__ == "__main__":
     unittest.main()

@@ -65,23 +65,81 @@ def _library(path):
             raise OSError("cannot load the lammps-dmp plugin %s: %s" % (path, e)) from e
         register.argtypes = [ctypes.c_void_p]
         register.restype = ctypes.c_int
+        stderr = getattr(lib, "dmp_errors_to_stderr", None)
+        if stderr is not None:
+            stderr.argtypes = [ctypes.c_void_p]
+            stderr.restype = ctypes.c_int
         _loaded[path] = lib
     return _loaded[path]
 
 
-def load(lmp, library=None):
-    """Register every lammps-dmp style in ``lmp`` (a ``lammps.lammps`` instance, or its raw
-    ``LAMMPS*`` as a ``ctypes.c_void_p`` or int). Returns the number of registry entries made."""
-    handle = getattr(lmp, "lmp", lmp)
+def _instance_handle(lmp):
+    """The ``LAMMPS*`` of a ``lammps.lammps`` instance, or of the one a ``PyLammps`` or
+    ``IPyLammps`` wraps (its ``.lmp``); TypeError for anything else (a bare address could
+    point anywhere, and dereferencing it would crash the process)."""
+    try:
+        import lammps
+    except ImportError as e:
+        raise TypeError("lammps_dmp.load needs a lammps.lammps instance, but the lammps module cannot be "
+                        "imported (%s): use Debian's /usr/bin/python3 with python3-lammps" % e) from e
+    wrappers = tuple(c for c in (getattr(lammps, "PyLammps", None), getattr(lammps, "IPyLammps", None)) if c)
+    inner = lmp.lmp if wrappers and isinstance(lmp, wrappers) else lmp
+    if not isinstance(inner, lammps.lammps):
+        raise TypeError("lammps_dmp.load expects a lammps.lammps instance (or a lammps.PyLammps or "
+                        "lammps.IPyLammps, whose .lmp is used), got %s" % type(lmp).__name__)
+    handle = inner.lmp
     if isinstance(handle, ctypes.c_void_p):
         handle = handle.value
+    return handle
+
+
+def load(lmp, library=None):
+    """Register every lammps-dmp style in ``lmp``: a ``lammps.lammps`` instance, or a
+    ``lammps.PyLammps``/``IPyLammps`` (its ``.lmp`` is used); TypeError for anything else.
+    An instance created with ``-screen none`` gets a screen that passes LAMMPS' ERROR lines to
+    stderr (and drops all other output), so that an error that ends the process is seen.
+    Returns the number of registry entries made."""
+    handle = _instance_handle(lmp)
     if not handle:
         raise ValueError("lammps_dmp.load: the LAMMPS instance is closed or was never opened")
-    n = _library(library_path(library)).dmp_register(ctypes.c_void_p(handle))
+    lib = _library(library_path(library))
+    n = lib.dmp_register(ctypes.c_void_p(handle))
     if n <= 0:
         raise RuntimeError("lammps_dmp.load: dmp_register failed (%d)" % n)
+    if getattr(lib, "dmp_errors_to_stderr", None) is not None:
+        lib.dmp_errors_to_stderr(ctypes.c_void_p(handle))
     return n
 
+
+def _versioned_library_fallback(cdll):
+    """``cdll`` (ctypes' CDLL) that opens liblammps.so.0 when asked for the unversioned
+    liblammps.so and that is not there."""
+    def open_library(name, *args, **kwargs):
+        try:
+            return cdll(name, *args, **kwargs)
+        except OSError:
+            if name != "liblammps.so":
+                raise
+            return cdll("liblammps.so.0", *args, **kwargs)
+    open_library.lammps_dmp_fallback = True
+    return open_library
+
+
+def _let_lammps_find_its_library():
+    """Debian 12's python3-lammps opens the unversioned ``liblammps.so``, which only
+    liblammps-dev ships (liblammps0 has ``liblammps.so.0``): on a machine with lammps and
+    python3-lammps alone, ``lammps.lammps()`` fails with "liblammps.so: cannot open shared
+    object file". Importing lammps_dmp first lets it fall back to ``liblammps.so.0``."""
+    try:
+        import lammps.core as core
+    except Exception:  # no python3-lammps, or one that does not import: nothing to mend
+        return
+    cdll = getattr(core, "CDLL", None)
+    if cdll is not None and not getattr(cdll, "lammps_dmp_fallback", False):
+        core.CDLL = _versioned_library_fallback(cdll)
+
+
+_let_lammps_find_its_library()
 
 # Loaded before the first instance is created, the library stands in front of liblammps'
 # LAMMPS::create() (whose PLT entry is bound lazily at first use), so that every instance

@@ -91,6 +91,7 @@ void BondKV::init_style()
 // the smallest mass of an atom with a bond of each type over all ranks
 void BondKV::check_timestep()
 {
+  if (time_step_is_adaptive(lmp)) return;
   int n1 = atom->nbondtypes + 1;
   std::vector<double> local(n1, INFINITY), global(n1, INFINITY);
   if (atom->num_bond && atom->bond_type) {

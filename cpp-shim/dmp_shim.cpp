@@ -4,7 +4,9 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
+#include "fix.h"
 #include "force.h"
+#include "modify.h"
 #include "lammps.h"
 #include "neigh_list.h"
 #include "update.h"
@@ -97,6 +99,13 @@ void require_mass_length_time_units(LAMMPS *lmp, const char *style)
                              " is not supported: the SPH pressure forces and energy rates are in mass-length-time "
                              "units, LAMMPS' force and energy units only where its conversions are 1 (here " +
                              factors + "); use units lj, si, cgs, micro or nano");
+}
+
+bool time_step_is_adaptive(LAMMPS *lmp)
+{
+  for (int k = 0; k < lmp->modify->nfix; k++)
+    if (lmp->modify->fix[k]->time_depend) return true;
+  return false;
 }
 
 void error_all_if_any(LAMMPS *lmp, bool ok, const DmpError &err)

@@ -31,6 +31,10 @@ void require_sph_atom_style(LAMMPS_NS::LAMMPS *lmp, const char *style, bool need
 // (units real, metal, electron): the SPH pressure forces are in mass-length-time units.
 void require_mass_length_time_units(LAMMPS_NS::LAMMPS *lmp, const char *style);
 
+// Whether a fix sets the time step during the run (fix dt/reset and the like, time_depend):
+// the time step at init is then not the one the run uses, and the time-step checks stay silent.
+bool time_step_is_adaptive(LAMMPS_NS::LAMMPS *lmp);
+
 // Collective end of a per-atom check that every rank made (ok: this rank found nothing):
 // returns when every rank is ok; otherwise every rank calls error->all with the message of
 // the lowest rank that failed. Unlike error->one on one rank (MPI_Abort, which kills rank 0

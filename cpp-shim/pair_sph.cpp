@@ -90,7 +90,8 @@ void PairSPH::check_timestep()
   DmpError err, warning;
   check(dmp_pair_type_stats(core, &a, local.data(), &err), err, false);
   MPI_Allreduce(local.data(), global.data(), n, MPI_DOUBLE, MPI_MAX, world);
-  int warned = dmp_pair_dt_check(core, atom->ntypes, global.data(), update->dt, domain->dimension, &warning, &err);
+  double dt = time_step_is_adaptive(lmp) ? -1.0 : update->dt;
+  int warned = dmp_pair_dt_check(core, atom->ntypes, global.data(), dt, domain->dimension, &warning, &err);
   check(warned >= 0, err);
   if (warned == 1 && comm->me == 0) error->warning(FLERR, warning.text);
 }

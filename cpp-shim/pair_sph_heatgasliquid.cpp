@@ -87,6 +87,7 @@ void PairSPHHeatGasLiquid::init_style()
 // needs the smallest density of each type over all ranks
 void PairSPHHeatGasLiquid::check_timestep()
 {
+  if (time_step_is_adaptive(lmp)) return;
   int n1 = atom->ntypes + 1;
   std::vector<double> local(n1), global(n1);
   DmpAtoms a = atoms_view(atom);

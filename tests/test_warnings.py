@@ -120,6 +120,13 @@ run             2
                    "pair_style sph/taitwater: timestep 0.02 exceeds the acoustic limit dt < 0.125 h/c = 0.01875 "
                    "(type 1: h = 1.5, c = 10) by a factor 1.06667", "acoustic")
 
+    def test_no_check_when_a_fix_sets_the_time_step(self):
+        # upstream's water_collapse runs with the default timestep until fix dt/reset sets it at
+        # setup: the time step at init is not the run's, so no warning
+        style = ("pair_style sph/taitwater\npair_coeff * * 1.0 10.0 0.1 1.5\n"
+                 "fix 3 all dt/reset 1 NULL 0.01 0.0005 units box")
+        self.assertEqual(self.limit_warnings(self.PAIR.format(style=style, dt=0.05), "dtreset"), [])
+
     def test_viscous_morris(self):
         # 0.04 h^2/nu = 0.04 * 2.25 / 5 (mu = 5, rho = 1); the acoustic limit 0.1875 is far
         self.check("pair_style sph/taitwater/morris\npair_coeff * * 1.0 1.0 5.0 1.5", 0.02, 0.017,

@@ -675,7 +675,12 @@ impl SphPair {
 
     /// The time-step check at `run`: the warning to give (once per distinct warning) when `dt`
     /// exceeds a limit of [`Self::dt_limits`]; keeps the acoustic limit for the ρ ≤ 0 error.
+    /// `dt` ≤ 0: the time step is not known (a fix such as `fix dt/reset` sets it): no check.
     pub fn dt_check(&mut self, stats: &[[f64; 3]], dt: f64, three_d: bool) -> Option<String> {
+        if !(dt > 0.0) {
+            self.acoustic = None;
+            return None;
+        }
         let limits = self.dt_limits(stats, three_d);
         self.acoustic = limits.iter().find(|l| l.kind == "acoustic").map(|l| (dt, l.clone()));
         let w = timestep::warning(&self.kind.label(), dt, &limits)?;

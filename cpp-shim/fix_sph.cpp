@@ -86,8 +86,9 @@ void FixSPH::stage(int which)
   DmpIntegrate view = integrate_view(atom, nlocal, groupbit, dtf, dtv, 0.5 * dtv);
   view.ntimestep = update->ntimestep;
   // an atom that would move farther than the neighbour cutoff in one step has blown up: its
-  // pairs would be missed and LAMMPS would end in "Lost atoms"
-  view.max_move = neighbor->cutneighmax;
+  // pairs would be missed and LAMMPS would end in "Lost atoms" (without a pair style there are
+  // no pairs to miss, and the cutoff is only the skin: no limit)
+  view.max_move = force->pair ? neighbor->cutneighmax : 0.0;
   DmpError err;
   bool ok = dmp_fix_sph(which, &view, &err);
   // the first half step of fix sph checks nothing (its inputs were checked the stage before)

@@ -542,7 +542,14 @@ pub extern "C" fn dmp_fix_sph(stage: c_int, a: *const DmpIntegrate, err: *mut Dm
                 });
             }
             3 => integrate::stationary_half(&mut atoms, a.groupbit, s),
-            8 | 9 => integrate::check_rates(&atoms, a.groupbit, stage == 8),
+            8 | 9 => {
+                integrate::check_rates(&atoms, a.groupbit, stage == 8).map_err(|bad| non_finite_error(a, stage, bad))?;
+                let limit = if stage == 8 && a.max_move > 0.0 { a.max_move } else { f64::INFINITY };
+                return match integrate::setup_runaway(&atoms, a.groupbit, s, limit) {
+                    Some(r) => Err(runaway_error(a, r)),
+                    None => Ok(()),
+                };
+            }
             _ => return Err(UserError(format!("lammps-dmp: unknown integrator stage {stage}"))),
         };
         scan.map_err(|bad| non_finite_error(a, stage, bad))
@@ -1163,9 +1170,10 @@ fn runaway_error(a: &DmpIntegrate, r: Runaway) -> UserError {
         None => format!("local atom {}", r.index),
     };
     UserError(format!(
-        "fix sph: {who} has velocity v = {:?} at step {}: it would move {:?} in one step (dt = {:?}), farther than \
-         the neighbour cutoff {:?} (pair cutoff + skin); the run has blown up (a force far too large for the time \
-         step: check dt against the scene's limits and the atoms' viscosity and pressure) and cannot continue",
-        r.v, a.ntimestep, r.step, a.dtv, r.limit
+        "fix sph: {who} would move {:?} in the next step (dt = {:?}, velocity after the half kick v + dtf f/m = {:?}) \
+         at step {}, farther than the neighbour cutoff {:?} (pair cutoff + skin); the run has blown up (a force far \
+         too large for the time step: check dt against the scene's limits and the atoms' viscosity and pressure) \
+         and cannot continue",
+        r.step, a.dtv, r.v, a.ntimestep, r.limit
     ))
 }

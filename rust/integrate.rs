@@ -43,12 +43,14 @@ pub struct Step {
     pub dth: f64,
 }
 
-/// An atom whose new velocity would carry it farther in one step than `limit` (LAMMPS'
-/// neighbour cutoff, pair cutoff + skin): finite, but the run has blown up (beyond it the
-/// neighbour lists miss its pairs and LAMMPS ends in "Lost atoms").
+/// An atom that the next step's drift would carry farther than `limit` (LAMMPS' neighbour
+/// cutoff, pair cutoff + skin): finite, but the run has blown up (beyond it the neighbour lists
+/// miss its pairs and LAMMPS ends in "Lost atoms"). The drift uses the velocity after the next
+/// half kick, v + dtf f/m, with this step's force: known before the atom moves.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Runaway {
     pub index: usize,
+    /// the velocity the drift will use, v + dtf f/m
     pub v: [f64; 3],
     /// |v| dt
     pub step: f64,
@@ -165,7 +167,7 @@ pub fn sph_initial(a: &mut SphAtoms, groupbit: i32, s: Step) {
 /// velocity would carry it farther than `max_move` in the next step (`f64::INFINITY`: no limit).
 pub fn sph_final(a: &mut SphAtoms, groupbit: i32, s: Step, max_move: f64) -> Result<(), FinalFault> {
     let mut sum = 0.0;
-    // |v|² dt² against max_move², as a running maximum (no branch in the loop)
+    // |v + dtf f/m|² of the next drift against (max_move/dt)², as a running maximum
     let mut fastest = 0.0f64;
     for i in 0..a.mask.len() {
         if a.mask[i] & groupbit == 0 {
@@ -181,25 +183,45 @@ pub fn sph_final(a: &mut SphAtoms, groupbit: i32, s: Step, max_move: f64) -> Res
         a.esph[i] += s.dth * desph;
         a.rho[i] += s.dth * drho;
         sum += (sum3(f) + sum3(a.v[i])) + (desph + drho);
-        let v = a.v[i];
-        fastest = fastest.max(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        let u = drift_velocity(a.v[i], f, dtfm);
+        fastest = fastest.max(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     }
     let which = Fields { f: true, rates: true, v: true, x: false, vest: false, state: true };
     verdict(a, groupbit, !sum.is_finite(), which).map_err(FinalFault::NonFinite)?;
+    runaway(a, groupbit, s, max_move, fastest).map_or(Ok(()), |r| Err(FinalFault::Runaway(r)))
+}
+
+#[inline(always)]
+fn drift_velocity(v: [f64; 3], f: [f64; 3], dtfm: f64) -> [f64; 3] {
+    [v[0] + dtfm * f[0], v[1] + dtfm * f[1], v[2] + dtfm * f[2]]
+}
+
+/// The first group atom whose next drift would exceed `max_move`, if `fastest` (the largest
+/// |v + dtf f/m|², or +∞ to look without a precomputed maximum) says there is one.
+fn runaway(a: &SphAtoms, groupbit: i32, s: Step, max_move: f64, fastest: f64) -> Option<Runaway> {
     let limit2 = (max_move / s.dtv) * (max_move / s.dtv);
-    if fastest > limit2 {
-        for i in 0..a.mask.len() {
-            let v = a.v[i];
-            let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-            if a.mask[i] & groupbit != 0 && v2 > limit2 {
-                // |v| without overflow (|v|² may be inf)
-                let big = v[0].abs().max(v[1].abs()).max(v[2].abs());
-                let norm = big * ((v[0] / big).powi(2) + (v[1] / big).powi(2) + (v[2] / big).powi(2)).sqrt();
-                return Err(FinalFault::Runaway(Runaway { index: i, v, step: norm * s.dtv, limit: max_move }));
-            }
+    if !(fastest > limit2) {
+        return None;
+    }
+    for i in 0..a.mask.len() {
+        if a.mask[i] & groupbit == 0 {
+            continue;
+        }
+        let u = drift_velocity(a.v[i], a.f[i], s.dtf / a.mass_of(i));
+        if u[0] * u[0] + u[1] * u[1] + u[2] * u[2] > limit2 {
+            // |u| without overflow (|u|² may be inf)
+            let big = u[0].abs().max(u[1].abs()).max(u[2].abs());
+            let norm = big * ((u[0] / big).powi(2) + (u[1] / big).powi(2) + (u[2] / big).powi(2)).sqrt();
+            return Some(Runaway { index: i, v: u, step: norm * s.dtv, limit: max_move });
         }
     }
-    Ok(())
+    None
+}
+
+/// After the setup force evaluation (fix sph): the first group atom whose first drift would
+/// exceed `max_move` (see [`Runaway`]).
+pub fn setup_runaway(a: &SphAtoms, groupbit: i32, s: Step, max_move: f64) -> Option<Runaway> {
+    runaway(a, groupbit, s, max_move, f64::INFINITY)
 }
 
 /// Test builds only (feature `panic-test`): with `DMP_PANIC_TEST=message` the kernel panics

@@ -39,10 +39,10 @@ fix             1 all sph
 fix             2 all enforce2d
 compute         e all sph/e/atom
 compute         esum all reduce sum c_e
-variable        e5 equal c_e[5]
+compute         emax all reduce max c_e
 timestep        0.005
 thermo          5
-thermo_style    custom step c_esum ke v_e5
+thermo_style    custom step c_esum ke c_emax
 thermo_modify   format float %.17g norm no
 run             20
 """
@@ -70,12 +70,16 @@ comm_modify     vel yes
 fix             1 all nve
 timestep        5e-4
 compute         bl all bond/local dist engpot
-compute         bond all reduce sum c_bl[1]
+compute         bond all reduce sum c_bl[1]{reduce_local}
 thermo_style    custom step c_bond
 thermo_modify   format float %.17g norm no
 thermo          100
 run             2000
 """
+
+
+# compute reduce of local data: LAMMPS 4 Feb 2025 needs `inputs local` (as in test_bond_kv)
+REDUCE_LOCAL = " inputs local" if lmptest.lammps_version() >= 20250204 else ""
 
 
 def run_deck(test, deck, label):
@@ -102,13 +106,13 @@ class UnitSystems(unittest.TestCase):
             self.assertEqual(r.rc, 0, r.output[-2000:])
         self.assertEqual(len(lj.thermo()), 5)
         self.assertEqual(lj.thermo(), metal.thermo())
-        # atom 5's energy changes by conduction (the sum does not)
+        # the largest energy falls by conduction (the sum does not)
         self.assertGreater(abs(lj.thermo()[0][3] - lj.thermo()[-1][3]), 1e-3)
 
     def test_kv_dashpot_is_consistent_in_units_metal(self):
         k, b = 100.0, 5.0
-        lj = run_deck(self, KV.format(units="lj", k=k, b=b), "kv-lj")
-        metal = run_deck(self, KV.format(units="metal", k=k / FTM2V_METAL, b=b / FTM2V_METAL), "kv-metal")
+        lj = run_deck(self, KV.format(units="lj", k=k, b=b, reduce_local=REDUCE_LOCAL), "kv-lj")
+        metal = run_deck(self, KV.format(units="metal", k=k / FTM2V_METAL, b=b / FTM2V_METAL, reduce_local=REDUCE_LOCAL), "kv-metal")
         for r in (lj, metal):
             self.assertEqual(r.rc, 0, r.output[-2000:])
         a, m = [row[1] for row in lj.thermo()], [row[1] for row in metal.thermo()]

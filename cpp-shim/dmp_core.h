@@ -114,6 +114,11 @@ typedef struct DmpIntegrate {
    * the current time step, for error messages
    */
   int64_t ntimestep;
+  /**
+   * fix sph's final half step fails for an atom whose new velocity would carry it farther
+   * than this in one step (LAMMPS' neighbour cutoff, pair cutoff + skin); 0: no limit
+   */
+  double max_move;
 } DmpIntegrate;
 
 /**
@@ -126,6 +131,10 @@ typedef struct DmpBondAtoms {
   const double *x;
   const double *v;
   double *f;
+  /**
+   * atom IDs (nall entries; may be null: messages then give local indices)
+   */
+  const int *tag;
 } DmpBondAtoms;
 
 /**
@@ -179,6 +188,20 @@ bool dmp_pair_init_one(struct DmpPair *p, int i, int j, double *cut, struct DmpE
  * `dimension` 2 or 3, `newton` LAMMPS' newton_pair.
  */
 bool dmp_pair_compute(struct DmpPair *p, const struct DmpAtoms *atoms, const struct DmpNeighList *list, const double *cutsq, int dimension, int newton, const struct DmpVirial *virial, struct DmpError *err);
+
+/**
+ * Per type (ntypes + 1 rows of 3 doubles in `out`), over this rank's owned atoms: the largest
+ * sound speed the style uses, −(the smallest density), the largest μ/ρ of atoms with a
+ * viscosity law; −∞ where there are none. For the caller's MPI_MAX and [`dmp_pair_dt_check`].
+ */
+bool dmp_pair_type_stats(struct DmpPair *p, const struct DmpAtoms *atoms, double *out, struct DmpError *err);
+
+/**
+ * The time-step check at `run` from the global per-type `stats` of [`dmp_pair_type_stats`]:
+ * 1 and a message in `warning` when `dt` exceeds a limit of the scene (acoustic, viscous or heat
+ * diffusion) and that warning was not given before, 0 when not, -1 and `err` on failure.
+ */
+int dmp_pair_dt_check(struct DmpPair *p, int ntypes, const double *stats, double dt, int dimension, struct DmpError *warning, struct DmpError *err);
 
 /**
  * `sph/rhosum`: 1 if the density of the owned atoms was recomputed, 0 if not, -1 on error.
@@ -235,6 +258,17 @@ void dmp_viscosity_free(struct DmpViscosity *v);
 bool dmp_viscosity_command(struct DmpViscosity *v, int ntypes, int narg, const char *const *arg, struct DmpError *err);
 
 /**
+ * The commands behind the laws as text (one per line) into `buf` (`cap` bytes, NUL-terminated
+ * when it fits); returns the text's length without the NUL (write nothing if `cap` is too small).
+ */
+int dmp_viscosity_text(const struct DmpViscosity *v, char *buf, int cap);
+
+/**
+ * Replace the laws with those of `text` (from [`dmp_viscosity_text`], read from a restart file).
+ */
+bool dmp_viscosity_restore(struct DmpViscosity *v, int ntypes, const char *text, struct DmpError *err);
+
+/**
  * `compute sph/viscosity/atom`: μ of the `nlocal` owned atoms into `out`, 0 outside the group
  * `groupbit` or where no law applies (`v` null: no `viscosity` command was given).
  */
@@ -253,6 +287,13 @@ bool dmp_bond_kv_coeff(struct DmpBondKV *p, int nbondtypes, int narg, const char
  * Checks at `init_style`; `ghost_velocity` is LAMMPS' `comm->ghost_velocity`.
  */
 bool dmp_bond_kv_init(struct DmpBondKV *p, int ghost_velocity, struct DmpError *err);
+
+/**
+ * The time-step check at `run`: 1 and a message in `warning` when `dt` exceeds the spring's or
+ * the dashpot's stability limit; `mass_min` (nbondtypes + 1 entries) the smallest mass of an
+ * atom with a bond of each type over all ranks (+inf for none); 0 when within, -1 on failure.
+ */
+int dmp_bond_kv_dt_check(struct DmpBondKV *p, int nbondtypes, const double *mass_min, double dt, struct DmpError *warning, struct DmpError *err);
 
 /**
  * The coefficients of bond type `btype` (false, outputs untouched, if it is not set).
@@ -306,7 +347,7 @@ bool dmp_heatgasliquid_rho_min(struct DmpHeatGasLiquid *p, const struct DmpAtoms
  * explicit-diffusion estimate (from the global per-type `rho_min` and the per-type `mass`,
  * ntypes + 1 entries each), 0 when it does not, -1 and `err` on failure.
  */
-int dmp_heatgasliquid_dt_check(struct DmpHeatGasLiquid *p, int ntypes, const double *rho_min, const double *mass, double dt, struct DmpError *warning, struct DmpError *err);
+int dmp_heatgasliquid_dt_check(struct DmpHeatGasLiquid *p, int ntypes, const double *rho_min, const double *mass, double dt, int dimension, struct DmpError *warning, struct DmpError *err);
 
 /**
  * One evaluation: adds the heat exchange to `desph`; `cutsq` the style's (ntypes+1)² squared
@@ -323,6 +364,15 @@ extern void dmp_shim_lammps_create(void *lmp);
 extern void dmp_shim_atom_constructed(void *atom, void *lmp, int complete);
 
 extern int dmp_shim_register(void *lmp);
+
+extern int dmp_shim_errors_to_stderr(void *lmp);
+
+/**
+ * For a LAMMPS instance created without a screen (`-screen none`): give it one that passes
+ * `ERROR` lines to stderr and drops the rest, so that an error that ends the process is seen.
+ * 1 if installed, 0 if the instance has a screen, -1 on failure.
+ */
+int dmp_errors_to_stderr(void *lmp);
 
 /**
  * Interposes `LAMMPS_NS::Input::file()` when preloaded into the stock `lmp` (bin/lmp-dmp):

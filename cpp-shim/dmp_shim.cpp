@@ -4,13 +4,19 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
+#include "fix.h"
+#include "force.h"
+#include "modify.h"
 #include "lammps.h"
 #include "neigh_list.h"
+#include "update.h"
 
 #include <climits>
+#include <cstdio>
 #include <cstring>
 #include <mpi.h>
 #include <string>
+#include <sys/types.h>
 
 using namespace LAMMPS_NS;
 
@@ -66,6 +72,7 @@ DmpIntegrate integrate_view(Atom *atom, int nlocal, int groupbit, double dtf, do
   a.dth = dth;
   a.tag = atom->tag;
   a.ntimestep = -1;    // set by the caller when it knows the step
+  a.max_move = 0.0;    // no limit unless the caller sets one
   return a;
 }
 
@@ -80,6 +87,25 @@ void require_sph_atom_style(LAMMPS *lmp, const char *style, bool need_vest, bool
   if (!missing.empty())
     lmp->error->all(FLERR, std::string(style) + " requires atom_style sph (or hybrid with sph): " +
                                "the atom style has no" + missing);
+}
+
+void require_mass_length_time_units(LAMMPS *lmp, const char *style)
+{
+  Force *force = lmp->force;
+  if (force->ftm2v == 1.0 && force->mvv2e == 1.0) return;
+  char factors[128];
+  snprintf(factors, sizeof factors, "ftm2v = %.9g, mvv2e = %.9g", force->ftm2v, force->mvv2e);
+  lmp->error->all(FLERR, std::string(style) + ": units " + lmp->update->unit_style +
+                             " is not supported: the SPH pressure forces and energy rates are in mass-length-time "
+                             "units, LAMMPS' force and energy units only where its conversions are 1 (here " +
+                             factors + "); use units lj, si, cgs, micro or nano");
+}
+
+bool time_step_is_adaptive(LAMMPS *lmp)
+{
+  for (int k = 0; k < lmp->modify->nfix; k++)
+    if (lmp->modify->fix[k]->time_depend) return true;
+  return false;
 }
 
 void error_all_if_any(LAMMPS *lmp, bool ok, const DmpError &err)
@@ -103,4 +129,50 @@ void check_outcome(LAMMPS *lmp, bool ok, const DmpError &err, bool same_everywhe
     lmp->error->all(FLERR, err.text);
 }
 
+// A screen for an instance that has none (-screen none): lines that start with "ERROR" go to
+// stderr, everything else is dropped. Without it an error in such an instance (Python's
+// lammps.lammps(cmdargs=["-log", "none", "-screen", "none"])) ends the process silently.
+namespace {
+struct ErrorFilter {
+  std::string line;
+};
+
+ssize_t filter_write(void *cookie, const char *buf, size_t size)
+{
+  auto *f = static_cast<ErrorFilter *>(cookie);
+  for (size_t k = 0; k < size; k++) {
+    f->line += buf[k];
+    if (buf[k] != '\n') continue;
+    if (f->line.compare(0, 5, "ERROR") == 0) fputs(f->line.c_str(), stderr);
+    f->line.clear();
+  }
+  return size;
+}
+
+int filter_close(void *cookie)
+{
+  auto *f = static_cast<ErrorFilter *>(cookie);
+  if (f->line.compare(0, 5, "ERROR") == 0) fprintf(stderr, "%s\n", f->line.c_str());
+  fflush(stderr);
+  delete f;
+  return 0;
+}
+}    // namespace
+
+int errors_to_stderr(LAMMPS *lmp)
+{
+  if (lmp->screen) return 0;
+  cookie_io_functions_t io = {nullptr, filter_write, nullptr, filter_close};
+  FILE *fp = fopencookie(new ErrorFilter, "w", io);
+  if (!fp) return -1;
+  setvbuf(fp, nullptr, _IOLBF, 0);
+  lmp->screen = fp;
+  return 1;
+}
+
 }    // namespace dmp
+
+extern "C" int dmp_shim_errors_to_stderr(void *lmp)
+{
+  return lmp ? dmp::errors_to_stderr(static_cast<LAMMPS *>(lmp)) : -1;
+}

@@ -8,9 +8,13 @@
 #include "comm.h"
 #include "error.h"
 #include "force.h"
+#include "modify.h"
+#include "neighbor.h"
 #include "update.h"
 
+#include <mpi.h>
 #include <string>
+#include <vector>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -19,7 +23,7 @@ using namespace dmp;
 enum { SETUP = 0, INITIAL = 1, FINAL = 2, STATIONARY_HALF = 3, CHECK_MOVING = 8, CHECK_STATIONARY = 9 };
 
 FixSPH::FixSPH(LAMMPS *lmp, int narg, char **arg, bool stationary_) :
-    Fix(lmp, narg, arg), stationary(stationary_), dtv(0.0), dtf(0.0)
+    Fix(lmp, narg, arg), stationary(stationary_), warned_twice(false), dtv(0.0), dtf(0.0)
 {
   std::string label = std::string("fix ") + arg[2];
   if (narg != 3)
@@ -40,6 +44,33 @@ int FixSPH::setmask()
 void FixSPH::init()
 {
   reset_dt();
+  warn_integrated_twice();
+}
+
+// fix sph and fix sph/stationary both advance rho and esph: an atom in the groups of two of them
+// advances twice a step. LAMMPS' own check counts only fixes that move atoms (time_integrate),
+// which sph/stationary does not; the first of the package's integrators checks every pair, once.
+void FixSPH::warn_integrated_twice()
+{
+  std::vector<FixSPH *> all;
+  for (int k = 0; k < modify->nfix; k++)
+    if (auto *f = dynamic_cast<FixSPH *>(modify->fix[k])) all.push_back(f);
+  if (all.empty() || all[0] != this || warned_twice) return;
+  int *mask = atom->mask;
+  for (size_t a = 0; a < all.size(); a++)
+    for (size_t b = a + 1; b < all.size(); b++) {
+      int mine = 0, total = 0;
+      for (int i = 0; i < atom->nlocal; i++)
+        if ((mask[i] & all[a]->groupbit) && (mask[i] & all[b]->groupbit)) mine++;
+      MPI_Allreduce(&mine, &total, 1, MPI_INT, MPI_SUM, world);
+      if (!total) continue;
+      warned_twice = true;
+      if (comm->me == 0)
+        error->warning(FLERR, std::string("fix ") + all[b]->id + " (" + all[b]->style + ") and fix " + all[a]->id +
+                                  " (" + all[a]->style + ") both integrate rho and esph: " + std::to_string(total) +
+                                  " atoms are in both groups, so their rho and esph advance twice per step; "
+                                  "give one of the fixes a group without them");
+    }
 }
 
 void FixSPH::reset_dt()
@@ -54,6 +85,10 @@ void FixSPH::stage(int which)
   if (igroup == atom->firstgroup) nlocal = atom->nfirst;
   DmpIntegrate view = integrate_view(atom, nlocal, groupbit, dtf, dtv, 0.5 * dtv);
   view.ntimestep = update->ntimestep;
+  // an atom that would move farther than the neighbour cutoff in one step has blown up: its
+  // pairs would be missed and LAMMPS would end in "Lost atoms" (without a pair style there are
+  // no pairs to miss, and the cutoff is only the skin: no limit)
+  view.max_move = force->pair ? neighbor->cutneighmax : 0.0;
   DmpError err;
   bool ok = dmp_fix_sph(which, &view, &err);
   // the first half step of fix sph checks nothing (its inputs were checked the stage before)

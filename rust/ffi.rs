@@ -13,7 +13,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use crate::args::UserError;
 use crate::bond::kv::{KelvinVoigt, KvCoeff};
 use crate::bond::{BondAtoms, EvTally, NoTally};
-use crate::integrate::{self, AtomQuantity, SphAtoms, Step};
+use crate::integrate::{self, AtomQuantity, FinalFault, Runaway, SphAtoms, Step};
 use crate::sph::heatgasliquid::HeatGasLiquid;
 use crate::sph::pair::{PairKind, SphPair, VirialRequest};
 use crate::sph::viscosity::{self, ViscosityRules};
@@ -89,6 +89,9 @@ pub struct DmpIntegrate {
     pub tag: *const c_int,
     /// the current time step, for error messages
     pub ntimestep: i64,
+    /// fix sph's final half step fails for an atom whose new velocity would carry it farther
+    /// than this in one step (LAMMPS' neighbour cutoff, pair cutoff + skin); 0: no limit
+    pub max_move: f64,
 }
 
 /// An SPH pair style instance, owned by its C++ `Pair`.
@@ -351,6 +354,51 @@ pub extern "C" fn dmp_pair_compute(
     })
 }
 
+/// Per type (ntypes + 1 rows of 3 doubles in `out`), over this rank's owned atoms: the largest
+/// sound speed the style uses, −(the smallest density), the largest μ/ρ of atoms with a
+/// viscosity law; −∞ where there are none. For the caller's MPI_MAX and [`dmp_pair_dt_check`].
+#[no_mangle]
+pub extern "C" fn dmp_pair_type_stats(p: *mut DmpPair, atoms: *const DmpAtoms, out: *mut f64, err: *mut DmpError) -> bool {
+    guard(err, || {
+        let pair = pair_ref(p)?;
+        // SAFETY: the shim passes a valid struct for the duration of the call.
+        let a = unsafe { &*atoms };
+        let out = slice_mut(out as *mut [f64; 3], a.ntypes.max(0) as usize + 1);
+        pair.local_type_stats(&particles(a), out);
+        Ok(())
+    })
+}
+
+/// The time-step check at `run` from the global per-type `stats` of [`dmp_pair_type_stats`]:
+/// 1 and a message in `warning` when `dt` exceeds a limit of the scene (acoustic, viscous or heat
+/// diffusion) and that warning was not given before, 0 when not, -1 and `err` on failure.
+#[no_mangle]
+pub extern "C" fn dmp_pair_dt_check(
+    p: *mut DmpPair,
+    ntypes: c_int,
+    stats: *const f64,
+    dt: f64,
+    dimension: c_int,
+    warning: *mut DmpError,
+    err: *mut DmpError,
+) -> c_int {
+    let mut warned = false;
+    let ok = guard(err, || {
+        let pair = pair_ref(p)?;
+        let stats = slice(stats as *const [f64; 3], ntypes.max(0) as usize + 1);
+        if let Some(msg) = pair.dt_check(stats, dt, dimension == 3) {
+            write_error(warning, &msg);
+            warned = true;
+        }
+        Ok(())
+    });
+    if !ok {
+        -1
+    } else {
+        warned as c_int
+    }
+}
+
 /// `sph/rhosum`: 1 if the density of the owned atoms was recomputed, 0 if not, -1 on error.
 /// Over a half list; with `newton` the ghosts' rho then hold sums for their owners (reverse
 /// communication with [`dmp_unpack_add`]). Atoms with `mask & frozen != 0` (`fix
@@ -486,9 +534,22 @@ pub extern "C" fn dmp_fix_sph(stage: c_int, a: *const DmpIntegrate, err: *mut Dm
                 integrate::sph_initial(&mut atoms, a.groupbit, s);
                 Ok(())
             }
-            2 => integrate::sph_final(&mut atoms, a.groupbit, s),
+            2 => {
+                let limit = if a.max_move > 0.0 { a.max_move } else { f64::INFINITY };
+                return integrate::sph_final(&mut atoms, a.groupbit, s, limit).map_err(|fault| match fault {
+                    FinalFault::NonFinite(bad) => non_finite_error(a, stage, bad),
+                    FinalFault::Runaway(r) => runaway_error(a, r),
+                });
+            }
             3 => integrate::stationary_half(&mut atoms, a.groupbit, s),
-            8 | 9 => integrate::check_rates(&atoms, a.groupbit, stage == 8),
+            8 | 9 => {
+                integrate::check_rates(&atoms, a.groupbit, stage == 8).map_err(|bad| non_finite_error(a, stage, bad))?;
+                let limit = if stage == 8 && a.max_move > 0.0 { a.max_move } else { f64::INFINITY };
+                return match integrate::setup_runaway(&atoms, a.groupbit, s, limit) {
+                    Some(r) => Err(runaway_error(a, r)),
+                    None => Ok(()),
+                };
+            }
             _ => return Err(UserError(format!("lammps-dmp: unknown integrator stage {stage}"))),
         };
         scan.map_err(|bad| non_finite_error(a, stage, bad))
@@ -592,6 +653,38 @@ pub extern "C" fn dmp_viscosity_command(
     })
 }
 
+/// The commands behind the laws as text (one per line) into `buf` (`cap` bytes, NUL-terminated
+/// when it fits); returns the text's length without the NUL (write nothing if `cap` is too small).
+#[no_mangle]
+pub extern "C" fn dmp_viscosity_text(v: *const DmpViscosity, buf: *mut c_char, cap: c_int) -> c_int {
+    // SAFETY: null or a live handle from dmp_viscosity_new, not mutated during this call.
+    let Some(rules) = (unsafe { v.as_ref() }) else { return 0 };
+    let text = rules.0.to_text();
+    let out = slice_mut(buf, cap.max(0) as usize);
+    if out.len() > text.len() {
+        for (d, s) in out.iter_mut().zip(text.as_bytes()) {
+            *d = *s as c_char;
+        }
+        out[text.len()] = 0;
+    }
+    text.len() as c_int
+}
+
+/// Replace the laws with those of `text` (from [`dmp_viscosity_text`], read from a restart file).
+#[no_mangle]
+pub extern "C" fn dmp_viscosity_restore(v: *mut DmpViscosity, ntypes: c_int, text: *const c_char, err: *mut DmpError) -> bool {
+    guard(err, || {
+        let rules = &mut handle(v, "viscosity")?.0;
+        if text.is_null() {
+            return Err(UserError("lammps-dmp: no viscosity restart text".into()));
+        }
+        // SAFETY: LAMMPS passes the NUL-terminated state it read from the restart file.
+        let t = unsafe { CStr::from_ptr(text) }.to_str().map_err(|_| UserError("viscosity: restart text is not UTF-8".into()))?;
+        *rules = ViscosityRules::from_text(ntypes.max(0) as usize, t)?;
+        Ok(())
+    })
+}
+
 /// `compute sph/viscosity/atom`: μ of the `nlocal` owned atoms into `out`, 0 outside the group
 /// `groupbit` or where no law applies (`v` null: no `viscosity` command was given).
 #[no_mangle]
@@ -637,6 +730,8 @@ pub struct DmpBondAtoms {
     pub x: *const f64,
     pub v: *const f64,
     pub f: *mut f64,
+    /// atom IDs (nall entries; may be null: messages then give local indices)
+    pub tag: *const c_int,
 }
 
 /// Where to tally (LAMMPS' `Bond::energy`, `virial`, `eatom`, `vatom`); null members are not
@@ -689,6 +784,34 @@ pub extern "C" fn dmp_bond_kv_coeff(
 #[no_mangle]
 pub extern "C" fn dmp_bond_kv_init(p: *mut DmpBondKV, ghost_velocity: c_int, err: *mut DmpError) -> bool {
     guard(err, || bond_kv_ref(p)?.init(ghost_velocity != 0))
+}
+
+/// The time-step check at `run`: 1 and a message in `warning` when `dt` exceeds the spring's or
+/// the dashpot's stability limit; `mass_min` (nbondtypes + 1 entries) the smallest mass of an
+/// atom with a bond of each type over all ranks (+inf for none); 0 when within, -1 on failure.
+#[no_mangle]
+pub extern "C" fn dmp_bond_kv_dt_check(
+    p: *mut DmpBondKV,
+    nbondtypes: c_int,
+    mass_min: *const f64,
+    dt: f64,
+    warning: *mut DmpError,
+    err: *mut DmpError,
+) -> c_int {
+    let mut warned = false;
+    let ok = guard(err, || {
+        let kv = bond_kv_ref(p)?;
+        if let Some(msg) = kv.dt_check(slice(mass_min, nbondtypes.max(0) as usize + 1), dt) {
+            write_error(warning, &msg);
+            warned = true;
+        }
+        Ok(())
+    });
+    if !ok {
+        -1
+    } else {
+        warned as c_int
+    }
 }
 
 /// The coefficients of bond type `btype` (false, outputs untouched, if it is not set).
@@ -747,7 +870,7 @@ pub extern "C" fn dmp_bond_kv_compute(
         // SAFETY: the shim passes valid structs for the duration of the call.
         let (a, t) = unsafe { (&*atoms, &*tally) };
         let nall = a.nall.max(0) as usize;
-        let view = BondAtoms { nlocal: a.nlocal.max(0) as usize, x: vec3(a.x, nall), v: vec3(a.v, nall) };
+        let view = BondAtoms { nlocal: a.nlocal.max(0) as usize, x: vec3(a.x, nall), v: vec3(a.v, nall), tag: slice(a.tag, nall) };
         let f = vec3_mut(a.f, nall);
         let bonds = slice(bondlist as *const [c_int; 3], nbondlist.max(0) as usize);
         let newton = newton != 0;
@@ -894,6 +1017,7 @@ pub extern "C" fn dmp_heatgasliquid_dt_check(
     rho_min: *const f64,
     mass: *const f64,
     dt: f64,
+    dimension: c_int,
     warning: *mut DmpError,
     err: *mut DmpError,
 ) -> c_int {
@@ -901,7 +1025,7 @@ pub extern "C" fn dmp_heatgasliquid_dt_check(
     let ok = guard(err, || {
         let hgl = heatgasliquid_ref(p)?;
         let n1 = ntypes.max(0) as usize + 1;
-        if let Some(msg) = hgl.dt_warning(slice(rho_min, n1), slice(mass, n1), dt) {
+        if let Some(msg) = hgl.dt_warning(slice(rho_min, n1), slice(mass, n1), dt, dimension == 3) {
             write_error(warning, &msg);
             warned = true;
         }
@@ -949,6 +1073,19 @@ extern "C" {
     fn dmp_shim_lammps_create(lmp: *mut c_void);
     fn dmp_shim_atom_constructed(atom: *mut c_void, lmp: *mut c_void, complete: c_int);
     fn dmp_shim_register(lmp: *mut c_void) -> c_int;
+    fn dmp_shim_errors_to_stderr(lmp: *mut c_void) -> c_int;
+}
+
+/// For a LAMMPS instance created without a screen (`-screen none`): give it one that passes
+/// `ERROR` lines to stderr and drops the rest, so that an error that ends the process is seen.
+/// 1 if installed, 0 if the instance has a screen, -1 on failure.
+#[no_mangle]
+pub extern "C" fn dmp_errors_to_stderr(lmp: *mut c_void) -> c_int {
+    if lmp.is_null() {
+        return -1;
+    }
+    // SAFETY: lmp is a live LAMMPS instance.
+    unsafe { dmp_shim_errors_to_stderr(lmp) }
 }
 
 /// The LAMMPS plugin entry point (`plugin load`).
@@ -1024,3 +1161,19 @@ fn non_finite_error(a: &DmpIntegrate, stage: c_int, bad: integrate::NonFinite) -
     ))
 }
 
+
+/// The `ERROR:` text for an atom whose velocity would carry it out of its neighbours' reach.
+fn runaway_error(a: &DmpIntegrate, r: Runaway) -> UserError {
+    let n = a.nlocal.max(0) as usize;
+    let who = match slice(a.tag, n).get(r.index) {
+        Some(tag) => format!("atom {tag}"),
+        None => format!("local atom {}", r.index),
+    };
+    UserError(format!(
+        "fix sph: {who} would move {:?} in the next step (dt = {:?}, velocity after the half kick v + dtf f/m = {:?}) \
+         at step {}, farther than the neighbour cutoff {:?} (pair cutoff + skin); the run has blown up (a force far \
+         too large for the time step: check dt against the scene's limits and the atoms' viscosity and pressure) \
+         and cannot continue",
+        r.step, a.dtv, r.v, a.ntimestep, r.limit
+    ))
+}

@@ -43,6 +43,27 @@ pub struct Step {
     pub dth: f64,
 }
 
+/// An atom that the next step's drift would carry farther than `limit` (LAMMPS' neighbour
+/// cutoff, pair cutoff + skin): finite, but the run has blown up (beyond it the neighbour lists
+/// miss its pairs and LAMMPS ends in "Lost atoms"). The drift uses the velocity after the next
+/// half kick, v + dtf f/m, with this step's force: known before the atom moves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Runaway {
+    pub index: usize,
+    /// the velocity the drift will use, v + dtf f/m
+    pub v: [f64; 3],
+    /// |v| dt
+    pub step: f64,
+    pub limit: f64,
+}
+
+/// Why the final half step stopped: a NaN or infinity, or a runaway atom.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FinalFault {
+    NonFinite(NonFinite),
+    Runaway(Runaway),
+}
+
 /// A per-atom value that is NaN or ±inf, found by the integrators' scans: the atom's index
 /// among the owned atoms, the field, and its value (`width` of the 3 entries are used).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -142,9 +163,12 @@ pub fn sph_initial(a: &mut SphAtoms, groupbit: i32, s: Step) {
 
 /// Second half of the step: v by a half kick, E and ρ by a half step. Fails naming the first
 /// atom whose force or rates from this step's force evaluation, or new velocity, are not
-/// finite (ρ and E are checked by the pair styles before each force evaluation).
-pub fn sph_final(a: &mut SphAtoms, groupbit: i32, s: Step) -> Result<(), NonFinite> {
+/// finite (ρ and E are checked by the pair styles before each force evaluation), or whose new
+/// velocity would carry it farther than `max_move` in the next step (`f64::INFINITY`: no limit).
+pub fn sph_final(a: &mut SphAtoms, groupbit: i32, s: Step, max_move: f64) -> Result<(), FinalFault> {
     let mut sum = 0.0;
+    // |v + dtf f/m|² of the next drift against (max_move/dt)², as a running maximum
+    let mut fastest = 0.0f64;
     for i in 0..a.mask.len() {
         if a.mask[i] & groupbit == 0 {
             continue;
@@ -159,9 +183,45 @@ pub fn sph_final(a: &mut SphAtoms, groupbit: i32, s: Step) -> Result<(), NonFini
         a.esph[i] += s.dth * desph;
         a.rho[i] += s.dth * drho;
         sum += (sum3(f) + sum3(a.v[i])) + (desph + drho);
+        let u = drift_velocity(a.v[i], f, dtfm);
+        fastest = fastest.max(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     }
     let which = Fields { f: true, rates: true, v: true, x: false, vest: false, state: true };
-    verdict(a, groupbit, !sum.is_finite(), which)
+    verdict(a, groupbit, !sum.is_finite(), which).map_err(FinalFault::NonFinite)?;
+    runaway(a, groupbit, s, max_move, fastest).map_or(Ok(()), |r| Err(FinalFault::Runaway(r)))
+}
+
+#[inline(always)]
+fn drift_velocity(v: [f64; 3], f: [f64; 3], dtfm: f64) -> [f64; 3] {
+    [v[0] + dtfm * f[0], v[1] + dtfm * f[1], v[2] + dtfm * f[2]]
+}
+
+/// The first group atom whose next drift would exceed `max_move`, if `fastest` (the largest
+/// |v + dtf f/m|², or +∞ to look without a precomputed maximum) says there is one.
+fn runaway(a: &SphAtoms, groupbit: i32, s: Step, max_move: f64, fastest: f64) -> Option<Runaway> {
+    let limit2 = (max_move / s.dtv) * (max_move / s.dtv);
+    if !(fastest > limit2) {
+        return None;
+    }
+    for i in 0..a.mask.len() {
+        if a.mask[i] & groupbit == 0 {
+            continue;
+        }
+        let u = drift_velocity(a.v[i], a.f[i], s.dtf / a.mass_of(i));
+        if u[0] * u[0] + u[1] * u[1] + u[2] * u[2] > limit2 {
+            // |u| without overflow (|u|² may be inf)
+            let big = u[0].abs().max(u[1].abs()).max(u[2].abs());
+            let norm = big * ((u[0] / big).powi(2) + (u[1] / big).powi(2) + (u[2] / big).powi(2)).sqrt();
+            return Some(Runaway { index: i, v: u, step: norm * s.dtv, limit: max_move });
+        }
+    }
+    None
+}
+
+/// After the setup force evaluation (fix sph): the first group atom whose first drift would
+/// exceed `max_move` (see [`Runaway`]).
+pub fn setup_runaway(a: &SphAtoms, groupbit: i32, s: Step, max_move: f64) -> Option<Runaway> {
+    runaway(a, groupbit, s, max_move, f64::INFINITY)
 }
 
 /// Test builds only (feature `panic-test`): with `DMP_PANIC_TEST=message` the kernel panics
@@ -284,7 +344,7 @@ mod tests {
                 esph: &mut e, desph: &de, typ: &typ, mass: &mass, rmass: &[],
             };
             sph_initial(&mut a, 1, s);
-            sph_final(&mut a, 1, s).unwrap();
+            sph_final(&mut a, 1, s, f64::INFINITY).unwrap();
         }
         let t = dt * n as f64;
         assert_relative_eq!(x[0][0], t + 0.5 * 1.0 * t * t, max_relative = 1e-12);
@@ -344,7 +404,9 @@ mod tests {
             let got = match field {
                 "force f" | "density rate drho" | "energy rate desph" => {
                     let at_setup = check_rates(&a, 1, true).unwrap_err();
-                    let in_step = sph_final(&mut a, 1, s).unwrap_err();
+                    let FinalFault::NonFinite(in_step) = sph_final(&mut a, 1, s, f64::INFINITY).unwrap_err() else {
+                        panic!("{field}: not reported as non-finite")
+                    };
                     assert_eq!((at_setup.index, at_setup.field), (in_step.index, in_step.field), "{field}");
                     if field != "force f" {
                         // walls: only the rates matter
@@ -370,7 +432,7 @@ mod tests {
         };
         // large finite values whose sum overflows are not reported
         assert_eq!(check_rates(&a, 1, true), Ok(()));
-        assert_eq!(sph_final(&mut a, 1, Step { dtf: 1e-10, dtv: 1e-10, dth: 1e-10 }), Ok(()));
+        assert_eq!(sph_final(&mut a, 1, Step { dtf: 1e-10, dtv: 1e-10, dth: 1e-10 }, f64::INFINITY), Ok(()));
     }
 
     /// An overflow inside a step (a finite velocity that the kick makes infinite) is caught
@@ -384,8 +446,39 @@ mod tests {
             mask: &mask, x: &mut x, v: &mut v, f: &f, vest: &mut vest, rho: &mut rho, drho: &drho,
             esph: &mut e, desph: &de, typ: &[1], mass: &[0.0, 1.0], rmass: &[],
         };
-        let got = sph_final(&mut a, 1, Step { dtf: 1.0, dtv: 1.0, dth: 1.0 }).unwrap_err();
+        let FinalFault::NonFinite(got) = sph_final(&mut a, 1, Step { dtf: 1.0, dtv: 1.0, dth: 1.0 }, 2.0).unwrap_err() else {
+            panic!("an infinite velocity is a non-finite value first")
+        };
         assert_eq!(got.field, "velocity v");
         assert_eq!(got.value[0], f64::INFINITY);
+    }
+
+    /// A finite velocity that would carry an atom farther than the limit in one step (a run
+    /// that has blown up, e.g. by a viscosity of 1e298) names the first such group atom; one
+    /// just below the limit, or outside the group, does not count.
+    #[test]
+    fn a_runaway_atom_is_named() {
+        let mask = [1, 1, 0, 1];
+        let (mut x, mut v, f, mut vest) = ([[0.0; 3]; 4], [[0.0; 3]; 4], [[0.0; 3]; 4], [[0.0; 3]; 4]);
+        v[1] = [1.9e3, 0.0, 0.0]; // moves 1.9 in dt = 1e-3: below 2.0
+        v[2] = [1e200, 0.0, 0.0]; // outside the group
+        v[3] = [1e160, 1e160, 0.0]; // |v|^2 overflows: a KinEng of inf
+        let (mut rho, drho, mut e, de) = ([1.0; 4], [0.0; 4], [1.0; 4], [0.0; 4]);
+        let mut a = SphAtoms {
+            mask: &mask, x: &mut x, v: &mut v, f: &f, vest: &mut vest, rho: &mut rho, drho: &drho,
+            esph: &mut e, desph: &de, typ: &[1; 4], mass: &[0.0, 1.0], rmass: &[],
+        };
+        let s = Step { dtf: 5e-4, dtv: 1e-3, dth: 5e-4 };
+        let got = sph_final(&mut a, 1, s, 2.0).unwrap_err();
+        assert!(matches!(got, FinalFault::Runaway(Runaway { index: 3, limit: 2.0, .. })), "{got:?}");
+        let FinalFault::Runaway(r) = got else { panic!() };
+        assert!((r.step / (1e157 * 2f64.sqrt()) - 1.0).abs() < 1e-12, "{}", r.step);
+        a.v[3] = [2.1e3, 0.0, 0.0];
+        let FinalFault::Runaway(r) = sph_final(&mut a, 1, s, 2.0).unwrap_err() else { panic!() };
+        assert_eq!(r.index, 3);
+        assert!((r.step - 2.1).abs() < 1e-12);
+        a.v[3] = [0.0; 3];
+        assert_eq!(sph_final(&mut a, 1, s, 2.0), Ok(()));
+        assert_eq!(sph_final(&mut a, 1, s, f64::INFINITY), Ok(()));
     }
 }

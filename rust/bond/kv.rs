@@ -66,6 +66,8 @@ pub struct KelvinVoigt {
     /// index 0 unused
     coeff: Vec<KvCoeff>,
     set: Vec<bool>,
+    /// the last time-step warning given (each is given once)
+    warned: Option<String>,
 }
 
 impl KelvinVoigt {
@@ -93,6 +95,13 @@ impl KelvinVoigt {
             r0: a.real(2, "r0", Bound::NonNegative)?,
             b: a.real(3, "b", Bound::NonNegative)?,
         };
+        // the force is 2K (r - r0): a K whose double overflows gives inf (and NaN) at any stretch
+        if !(2.0 * c.k).is_finite() {
+            return Err(a.error(format!(
+                "bond_coeff K = {:?} is beyond double precision: the spring force 2K (r - r0) overflows at any stretch",
+                c.k
+            )));
+        }
         for t in lo..=hi {
             self.coeff[t] = c;
             self.set[t] = true;
@@ -138,6 +147,43 @@ impl KelvinVoigt {
         Ok(())
     }
 
+    /// The time-step check at `run`: `mass_min[t]` is the smallest mass of an atom carrying a
+    /// bond of type t (+∞ for none). Velocity Verlet is stable for the spring of two masses m
+    /// while dt < 2/ω₀ = sqrt(m/K) (ω₀ = 2 sqrt(K/m)), and the dashpot, which acts on the
+    /// half-step velocity, as a mass defect b dt (tests/test_bond_kv.py): while dt < m/b. The
+    /// warning names each limit dt exceeds, with its bond type and factor.
+    pub fn dt_warning(&self, mass_min: &[f64], dt: f64) -> Option<String> {
+        use crate::sph::timestep::{g6, tighter, warning, Limit};
+        let (mut spring, mut dashpot) = (None, None);
+        for t in 1..=self.n {
+            let Some(&m) = mass_min.get(t) else { continue };
+            if !self.set[t] || !(m.is_finite() && m > 0.0) {
+                continue;
+            }
+            let c = self.coeff[t];
+            if c.k > 0.0 {
+                let at = format!("bond type {t}: K = {}, m = {}", g6(c.k), g6(m));
+                tighter(&mut spring, Limit { kind: "spring", formula: "2/omega0 = sqrt(m/K)".into(), dt: (m / c.k).sqrt(), at });
+            }
+            if c.b > 0.0 {
+                let at = format!("bond type {t}: b = {}, m = {}", g6(c.b), g6(m));
+                tighter(&mut dashpot, Limit { kind: "dashpot", formula: "m/b".into(), dt: m / c.b, at });
+            }
+        }
+        let limits: Vec<Limit> = spring.into_iter().chain(dashpot).collect();
+        warning(STYLE, dt, &limits)
+    }
+
+    /// [`Self::dt_warning`], given once: None when it is the warning given last.
+    pub fn dt_check(&mut self, mass_min: &[f64], dt: f64) -> Option<String> {
+        let w = self.dt_warning(mass_min, dt)?;
+        if self.warned.as_deref() == Some(w.as_str()) {
+            return None;
+        }
+        self.warned = Some(w.clone());
+        Some(w)
+    }
+
     /// One force evaluation over LAMMPS' bond list: adds the forces to `f` and tallies.
     pub fn compute<T: BondTally>(
         &self,
@@ -168,6 +214,8 @@ impl KelvinVoigt {
     ) -> Result<()> {
         let (x, v, nlocal) = (atoms.x, atoms.v, atoms.nlocal);
         let nall = x.len().min(f.len());
+        // a force or energy that overflows is reported below, naming the bond, before it spreads
+        let mut finite = true;
         for &[i1, i2, t] in bonds {
             let (i, j) = (i1 as usize, i2 as usize);
             let c = match self.coefficients(t as usize) {
@@ -184,6 +232,7 @@ impl KelvinVoigt {
             let r = dot(del, del).sqrt();
             let del_dot_dv = if DASHPOT { dot(del, sub(v[i], v[j])) } else { 0.0 };
             let fbond = kelvin_voigt_force(&c, r, del_dot_dv);
+            finite &= (fbond * r).is_finite() & spring_energy(&c, r).is_finite();
             if newton || i < nlocal {
                 for k in 0..3 {
                     f[i][k] += del[k] * fbond;
@@ -197,7 +246,37 @@ impl KelvinVoigt {
             let ebond = if T::ENERGY { spring_energy(&c, r) } else { 0.0 };
             tally.bond(i, j, ebond, fbond, del);
         }
-        Ok(())
+        if finite {
+            return Ok(());
+        }
+        Err(self.overflow_fault(atoms, bonds, DASHPOT))
+    }
+
+    /// The error for the first bond whose force or energy is not finite.
+    fn overflow_fault(&self, atoms: &BondAtoms, bonds: &[[i32; 3]], dashpot: bool) -> UserError {
+        let id = |i: usize| atoms.tag.get(i).map_or(format!("local atom {i}"), |t| format!("atom {t}"));
+        for &[i1, i2, t] in bonds {
+            let (i, j) = (i1 as usize, i2 as usize);
+            let Some(c) = self.coefficients(t as usize) else { continue };
+            let del = sub(atoms.x[i], atoms.x[j]);
+            let r = dot(del, del).sqrt();
+            let dv = if dashpot { dot(del, sub(atoms.v[i], atoms.v[j])) } else { 0.0 };
+            let (fbond, e) = (kelvin_voigt_force(&c, r, dv), spring_energy(&c, r));
+            if !((fbond * r).is_finite() && e.is_finite()) {
+                return UserError(format!(
+                    "{STYLE}: the bond of type {t} between {} and {} has a force |F| = {:?} and energy {:?} beyond \
+                     double precision (r = {r:?}, K = {:?}, r0 = {:?}, b = {:?}); the run cannot continue",
+                    id(i),
+                    id(j),
+                    (fbond * r).abs(),
+                    e,
+                    c.k,
+                    c.r0,
+                    c.b
+                ));
+            }
+        }
+        UserError(format!("{STYLE}: lammps-dmp internal error: a bond overflowed that no bond overflows"))
     }
 
     /// LAMMPS' `Bond::single`: the spring energy and `fbond` of a bond of type `t` at distance

@@ -44,6 +44,13 @@ impl ViscosityModel {
         }
     }
 
+    /// Whether μ depends on T: only such laws need a temperature T = esph/cv > 0 (`Constant`
+    /// holds for atoms of any esph and cv, e.g. an isothermal liquid at esph = 0).
+    #[inline]
+    pub fn reads_temperature(&self) -> bool {
+        !matches!(self, ViscosityModel::Constant { .. })
+    }
+
     /// The paper's name of the model.
     pub fn name(&self) -> &'static str {
         let k = match self {
@@ -69,6 +76,18 @@ impl ViscosityModel {
         };
         let (full, _, params) = MODELS[k];
         if words.len() - 1 != params.len() {
+            // a word that is no number is likely a misspelt keyword: name it
+            if let Some(p) = words.iter().skip(1).position(|w| w.parse::<f64>().is_err()) {
+                return Err(a.error(format!(
+                    "unknown word '{}' (argument {}): {full} takes {} parameter{} ({}), optionally followed by \
+                     'type Irange'",
+                    words[p + 1],
+                    p + 2,
+                    params.len(),
+                    if params.len() == 1 { "" } else { "s" },
+                    params.join(" ")
+                )));
+            }
             return Err(a.error(format!(
                 "{full} expects {} parameter{} ({}), got {}",
                 params.len(),
@@ -110,6 +129,8 @@ struct Rule {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ViscosityRules {
     rules: Vec<Rule>,
+    /// the commands that made `rules`, one per line (what a restart file stores)
+    commands: Vec<String>,
 }
 
 const LABEL: &str = "viscosity";
@@ -169,9 +190,27 @@ impl ViscosityRules {
         };
         if model.is_none() && range.is_none() {
             self.rules.clear(); // `viscosity none`: back to the pair coefficients everywhere
+            self.commands.clear();
         }
         self.rules.push(Rule { lo, hi, model, range: text.to_string() });
+        self.commands.push(words.join(" "));
         Ok(())
+    }
+
+    /// The commands that made these rules, one per line: the text a restart file stores.
+    pub fn to_text(&self) -> String {
+        self.commands.join("\n")
+    }
+
+    /// Rules from [`Self::to_text`], replayed as commands (type ranges checked against `ntypes`).
+    pub fn from_text(ntypes: usize, text: &str) -> Result<Self> {
+        let mut r = ViscosityRules::new();
+        for line in text.lines().filter(|l| !l.trim().is_empty()) {
+            let words: Vec<&str> = line.split_whitespace().collect();
+            r.command(ntypes, &words)
+                .map_err(|e| UserError(format!("{LABEL}: the laws stored in the restart file do not apply: {}", e.0)))?;
+        }
+        Ok(r)
     }
 
     /// The law of each type 1..=ntypes (index 0 unused), or an error for a range beyond ntypes.
@@ -199,9 +238,14 @@ pub enum ViscosityFault {
     Viscosity(f64),
 }
 
-/// μ of one atom with energy `esph` and heat capacity `cv` (T = esph/cv), or why not.
+/// μ of one atom with energy `esph` and heat capacity `cv` (T = esph/cv), or why not. A law
+/// that does not read T (`Constant`) asks nothing of esph and cv.
 #[inline]
 pub fn atom_viscosity(model: &ViscosityModel, esph: f64, cv: f64) -> std::result::Result<f64, ViscosityFault> {
+    if !model.reads_temperature() {
+        let mu = model.mu(f64::NAN);
+        return if mu >= 0.0 && mu.is_finite() { Ok(mu) } else { Err(ViscosityFault::Viscosity(mu)) };
+    }
     if !(cv > 0.0 && cv.is_finite()) {
         return Err(ViscosityFault::HeatCapacity);
     }

@@ -192,6 +192,9 @@ fn one_liquid_phase_is_heat_conduction() {
         let cps = cp.to_string();
         let mut p = style(&["liquid", "1", &ks, "1.0", "1.0", &cps, "gas", "2", "0.05"], 2, &[&["*", "*", "0.4"]]);
         let ours = eval(&mut p, &c, three_d);
+        // the liquid alone (no gas phase invented): type 1 only
+        let mut alone = style(&["liquid", "1*2", &ks, "1.0", "1.0", &cps], 2, &[&["*", "*", "0.4"]]);
+        assert_eq!(eval(&mut alone, &c, three_d), ours);
         let d = kappa * c.mass[1] / (rho * cp);
         let mut hc = SphPair::new(PairKind::HeatConduction);
         hc.settings(&[]).unwrap();
@@ -235,29 +238,33 @@ fn time_step_estimate() {
     let mass = [0.0, 2.0, 1.0];
     let mut rho = vec![f64::INFINITY; 3];
     rho[1] = 1000.0;
-    let e = p.dt_estimate(&rho, &mass).unwrap();
+    let e = p.dt_estimate(&rho, &mass, false).unwrap();
     assert_relative_eq!(e.dt, 0.1 * 1000.0 * (0.01 / 2.0) * 0.25 / 0.6, max_relative = 1e-15);
     assert_eq!((e.itype, e.jtype), (1, 1));
-    assert!(p.dt_warning(&rho, &mass, 0.99 * e.dt).is_none());
-    let w = p.dt_warning(&rho, &mass, 1.01 * e.dt).unwrap();
+    assert!(p.dt_warning(&rho, &mass, 0.99 * e.dt, false).is_none());
+    let w = p.dt_warning(&rho, &mass, 1.01 * e.dt, false).unwrap();
     assert!(w.starts_with("pair_style sph/heatgasliquid: timestep"), "{w}");
-    assert!(w.contains(&g6(e.dt)), "{w}");
+    assert!(w.contains(&g6(e.dt)) && w.contains("dt < 0.1 rho c h^2/kappa") && w.contains("by a factor 1.01"), "{w}");
+    // 3D: the measured bound is 0.946 of 0.1 rho c h^2/kappa on a lattice (h = 2 dx): 0.09
+    let e3 = p.dt_estimate(&rho, &mass, true).unwrap();
+    assert_relative_eq!(e3.dt, 0.9 * e.dt, max_relative = 1e-15);
+    assert!(p.dt_warning(&rho, &mass, 0.95 * e.dt, true).unwrap().contains("dt < 0.09 rho c h^2/kappa"));
     assert_eq!((g6(0.0104167), g6(123456.7), g6(1.5e-7), g6(2.0)), ("0.0104167".into(), "123457".into(), "1.5e-7".into(), "2".into()));
     // no atoms: no estimate
-    assert!(p.dt_estimate(&[f64::INFINITY; 3], &mass).is_none());
+    assert!(p.dt_estimate(&[f64::INFINITY; 3], &mass, false).is_none());
 
     // liquid next to gas: the gas side with K/2; the arithmetic mean makes it much smaller
     let coeffs: &[&[&str]] = &[&["*", "*", "0.5"]];
     let rho = [f64::INFINITY, 1000.0, 0.6];
     let mass = [0.0, 1e-3, 6e-7];
     let cg = 8314.33 / (18.0 * 0.4);
-    let ar = style(&TWO_PHASES, 2, coeffs).dt_estimate(&rho, &mass).unwrap();
-    let hm = style(&with(&["mean", "harmonic"]), 2, coeffs).dt_estimate(&rho, &mass).unwrap();
+    let ar = style(&TWO_PHASES, 2, coeffs).dt_estimate(&rho, &mass, false).unwrap();
+    let hm = style(&with(&["mean", "harmonic"]), 2, coeffs).dt_estimate(&rho, &mass, false).unwrap();
     assert_eq!((ar.itype, ar.jtype), (2, 1));
     assert_relative_eq!(ar.dt, 0.1 * 0.6 * cg * 0.25 / (0.5 * 0.65), max_relative = 1e-14);
     assert_relative_eq!(hm.dt, 0.1 * 0.6 * cg * 0.25 / (2.0 * 0.6 * 0.05 / 0.65), max_relative = 1e-14);
     assert!(ar.dt < hm.dt);
-    let w = style(&TWO_PHASES, 2, coeffs).dt_warning(&rho, &mass, 1e3).unwrap();
+    let w = style(&TWO_PHASES, 2, coeffs).dt_warning(&rho, &mass, 1e3, false).unwrap();
     assert!(w.contains("type 2 (gas) next to type 1 (liquid), K_ij/2 with mean arithmetic"), "{w}");
 }
 
@@ -273,14 +280,25 @@ fn settings_errors_name_the_argument() {
     };
     assert_eq!(
         err(&TWO_PHASES[..8], 2),
-        "pair_style sph/heatgasliquid: pair_style expects at least 9 arguments (liquid Ltypes kappa_l T_l0 E_l0 Cp_l \
-         gas Gtypes kappa_g [gamma g] [molar_mass M] [R R] [mean arithmetic|harmonic]), got 8"
+        "pair_style sph/heatgasliquid: pair_style 'gas' (argument 7) needs 2 values (Gtypes kappa_g), got 1"
     );
+    assert!(err(&TWO_PHASES[..5], 2).contains("pair_style 'liquid' (argument 1) needs 5 values (Ltypes kappa_l T_l0 E_l0 Cp_l), got 4"));
     assert_eq!(
-        err(&s(&[(0, "gas")]), 2),
-        "pair_style sph/heatgasliquid: pair_style argument 1 must be the keyword 'liquid', got 'gas'"
+        err(&[], 2),
+        "pair_style sph/heatgasliquid: pair_style needs a liquid or a gas phase, or both ([liquid Ltypes kappa_l T_l0 \
+         E_l0 Cp_l] [gas Gtypes kappa_g] [gamma g] [molar_mass M] [R R] [mean arithmetic|harmonic], with at least one phase)"
     );
-    assert!(err(&s(&[(6, "vapour")]), 2).contains("argument 7 must be the keyword 'gas', got 'vapour'"));
+    assert!(err(&s(&[(6, "vapour")]), 2).contains("argument 7 must be liquid, gas or a keyword (gamma, molar_mass, R or mean), got 'vapour'"));
+    // a phase or keyword given twice is refused, not the last one taken
+    assert_eq!(
+        err(&with(&["gamma", "1.3", "gamma", "1.5"]), 2),
+        "pair_style sph/heatgasliquid: pair_style keyword 'gamma' is given twice (arguments 10 and 12): give it once"
+    );
+    assert!(err(&with(&["gas", "2", "0.1"]), 2).contains("keyword 'gas' is given twice (arguments 7 and 10)"));
+    assert!(err(&with(&["mean", "harmonic", "mean", "harmonic"]), 2).contains("keyword 'mean' is given twice"));
+    // the gas law's keywords need a gas
+    assert!(err(&["liquid", "1", "0.6", "300", "2.0", "0.01", "molar_mass", "0.018"], 2)
+        .contains("keyword 'molar_mass' (argument 7) sets the gas's temperature law, but there is no gas phase"));
     assert_eq!(
         err(&s(&[(2, "0")]), 2),
         "pair_style sph/heatgasliquid: pair_style argument 3 (kappa_l) must be a number > 0, got '0'"
@@ -307,18 +325,25 @@ fn settings_errors_name_the_argument() {
         .contains("argument 11 (mean) must be arithmetic or harmonic, got 'geometric'"));
     assert!(err(&with(&["mean"]), 2).contains("pair_style keyword 'mean' (argument 10) needs a value"));
     assert!(err(&with(&["gamma", "1.3", "cv", "1"]), 2)
-        .contains("argument 12 must be a keyword (gamma, molar_mass, R or mean), got 'cv'"));
+        .contains("argument 12 must be liquid, gas or a keyword (gamma, molar_mass, R or mean), got 'cv'"));
     assert!(err(&with(&["R", "1e300", "molar_mass", "1e-10"]), 2).contains("beyond double precision"));
 
     // defaults, and keywords in any order, the last one winning
     let st = parse_settings(&TWO_PHASES, 2).unwrap();
-    assert_eq!(st.gas, Gas { kappa: 0.05, gamma: 1.4, molar_mass: 18.0, gas_constant: 8314.33 });
+    assert_eq!(st.gas, Some(Gas { kappa: 0.05, gamma: 1.4, molar_mass: 18.0, gas_constant: 8314.33 }));
     assert_eq!(st.mean, MeanKind::Arithmetic);
-    assert_eq!(st.liquid, Liquid { kappa: 0.6, t0: 300.0, e0: 2.0, cp: 0.01 });
-    let st = parse_settings(&with(&["mean", "harmonic", "R", "8.314", "gamma", "1.67", "molar_mass", "0.018", "gamma", "1.3"]), 0)
-        .unwrap();
-    assert_eq!(st.gas, Gas { kappa: 0.05, gamma: 1.3, molar_mass: 0.018, gas_constant: 8.314 });
+    assert_eq!(st.liquid, Some(Liquid { kappa: 0.6, t0: 300.0, e0: 2.0, cp: 0.01 }));
+    let st = parse_settings(&with(&["mean", "harmonic", "R", "8.314", "gamma", "1.3", "molar_mass", "0.018"]), 0).unwrap();
+    assert_eq!(st.gas, Some(Gas { kappa: 0.05, gamma: 1.3, molar_mass: 0.018, gas_constant: 8.314 }));
     assert_eq!(st.mean, MeanKind::Harmonic);
+    // either phase alone, and the phases in either order
+    let st = parse_settings(&TWO_PHASES[..6], 2).unwrap();
+    assert_eq!((st.gas, st.gtypes), (None, None));
+    let st = parse_settings(&["gas", "1*2", "0.05", "gamma", "1.67"], 2).unwrap();
+    assert_eq!((st.liquid, st.gas.unwrap().gamma), (None, 1.67));
+    let swapped = ["gas", "2", "0.05", "liquid", "1", "0.6", "300", "2.0", "0.01"];
+    let (a, b) = (parse_settings(&swapped, 2).unwrap(), parse_settings(&TWO_PHASES, 2).unwrap());
+    assert_eq!((a.liquid, a.gas), (b.liquid, b.gas));
 }
 
 #[test]
@@ -397,4 +422,19 @@ fn a_temperature_out_of_range_names_the_atom() {
     let mut parts = g.particles();
     parts.nlocal = 3;
     p.compute(&parts, &mut desph, &g.half_list(), &cutsq, false, false).unwrap();
+}
+
+/// A type outside the only phase stays an error; the gas alone exchanges heat too.
+#[test]
+fn one_phase_alone() {
+    let mut p = HeatGasLiquid::new();
+    p.settings(&["liquid", "1", "0.6", "300", "2", "0.01"], 2).unwrap();
+    let mut flags = vec![0; 9];
+    let e = p.coeff(2, &["*", "*", "0.5"], &mut flags).unwrap_err();
+    assert!(e.0.contains("includes type 2, which is in neither phase (liquid types 1, gas types none)"), "{}", e.0);
+    let mut g = style(&["gas", "*", "0.05"], 2, &[&["*", "*", "0.5"]]);
+    let c = Cloud::random(30, false, 3, 2, 1.0);
+    let d = eval(&mut g, &c, false);
+    assert!(d.iter().any(|v| *v != 0.0));
+    assert!(d.iter().sum::<f64>().abs() < 1e-12 * d.iter().fold(0.0f64, |a, b| a.max(b.abs())));
 }

@@ -89,6 +89,11 @@ fn bad_commands_say_what_was_expected() {
     assert!(e.contains("'type' must be followed by exactly one type range"), "{e}");
     let e = err("none 3", 2);
     assert!(e.contains("none takes no parameters"), "{e}");
+    // a misspelt keyword is named, not counted as a parameter
+    let e = err("arrhenius 1.83e-4 1879.9 types 1", 2);
+    assert!(e.contains("unknown word 'types' (argument 4): Arrhenius takes 2 parameters (C1 C2)"), "{e}");
+    let e = err("constant 1e-3 tpye 1", 2);
+    assert!(e.contains("unknown word 'tpye' (argument 3)"), "{e}");
     let e = rules(&[""], 2).unwrap_err().to_string();
     assert!(e.contains("expects a model"), "{e}");
 }
@@ -118,4 +123,32 @@ fn per_atom_compute_gives_zero_outside_group_or_law() {
     let per_type = vec![None, Some(ViscosityModel::Arrhenius { c1: 1.0, c2: 1.0 })];
     let e = viscosity_atom(&per_type, &[1], 1, &[1], &[-5.0], &[1.0], &[42], &mut out[..1]).unwrap_err().to_string();
     assert!(e.contains("compute sph/viscosity/atom: atom 42"), "{e}");
+}
+
+#[test]
+fn constant_law_needs_no_temperature() {
+    let m = ViscosityModel::Constant { a: 1.0e-3 };
+    assert!(!m.reads_temperature());
+    // an isothermal liquid at esph = 0, and atoms whose cv is 0 or whose T is negative
+    for (esph, cv) in [(0.0, 1.0), (0.0, 0.0), (-3.0, 1.0), (1.0, f64::NAN)] {
+        assert_eq!(atom_viscosity(&m, esph, cv).ok(), Some(1.0e-3), "esph {esph} cv {cv}");
+    }
+    assert!(ViscosityModel::Arrhenius { c1: 1.0, c2: 1.0 }.reads_temperature());
+}
+
+/// The commands round-trip through the text a restart file stores, to the same rules.
+#[test]
+fn rules_round_trip_through_restart_text() {
+    let r = rules(&["Arrhenius 1.83e-4 1879.9", "sutherland 1.458e-6 110.4 type 2*3", "none type 3"], 4).unwrap();
+    let text = r.to_text();
+    assert_eq!(text, "Arrhenius 1.83e-4 1879.9\nsutherland 1.458e-6 110.4 type 2*3\nnone type 3");
+    let back = ViscosityRules::from_text(4, &text).unwrap();
+    assert_eq!(back, r);
+    assert_eq!(back.resolve(4).unwrap(), r.resolve(4).unwrap());
+    // `viscosity none` forgets what came before, in the text too
+    let r = rules(&["Arrhenius 1 2", "none", "constant 3"], 2).unwrap();
+    assert_eq!(r.to_text(), "none\nconstant 3");
+    // a restart into a box with fewer types names the problem
+    let e = ViscosityRules::from_text(1, "constant 1 type 2").unwrap_err().0;
+    assert!(e.contains("the laws stored in the restart file do not apply"), "{e}");
 }

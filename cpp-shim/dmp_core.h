@@ -355,6 +355,14 @@ int dmp_heatgasliquid_dt_check(struct DmpHeatGasLiquid *p, int ntypes, const dou
  */
 bool dmp_heatgasliquid_compute(struct DmpHeatGasLiquid *p, const struct DmpAtoms *atoms, const struct DmpNeighList *list, const double *cutsq, int dimension, int newton, struct DmpError *err);
 
+/**
+ * `compute sph/heatgasliquid/t/atom`: the temperature each of the `nlocal` owned atoms has by
+ * the law of its phase in the `sph/heatgasliquid` instance `p`, written to `out` (nlocal
+ * entries); 0 outside the group `groupbit` and for types in neither phase. `mass`: per-type
+ * masses, ntypes + 1 entries.
+ */
+bool dmp_compute_heatgasliquid_t_atom(struct DmpHeatGasLiquid *p, int nlocal, const int *mask, int groupbit, const int *type_, const double *esph, const double *mass, int ntypes, double *out, struct DmpError *err);
+
 extern void dmp_shim_plugin_init(void *lmp, void *handle, void *regfunc);
 
 extern void dmp_shim_input_file(void *input);

@@ -9,6 +9,7 @@
 #include "atom_vec_sph.h"
 #include "bond_kv.h"
 #include "compute_sph_atom.h"
+#include "compute_sph_heatgasliquid_t_atom.h"
 #include "compute_sph_nasg_atom.h"
 #include "compute_sph_viscosity_atom.h"
 #include "dmp_shim.h"
@@ -84,6 +85,7 @@ const ComputeEntry computes[] = {
     {"sph/t/atom", "meso/t/atom", &create_compute_sph_t_atom},
     {"sph/nasg/atom", nullptr, &create_compute_sph_nasg_atom},
     {"sph/viscosity/atom", nullptr, &create_compute_sph_viscosity_atom},
+    {"sph/heatgasliquid/t/atom", nullptr, &create_compute_sph_heatgasliquid_t_atom},
 };
 
 struct CommandEntry { const char *name; Input::CommandCreator create; };

@@ -1063,6 +1063,35 @@ pub extern "C" fn dmp_heatgasliquid_compute(
     })
 }
 
+/// `compute sph/heatgasliquid/t/atom`: the temperature each of the `nlocal` owned atoms has by
+/// the law of its phase in the `sph/heatgasliquid` instance `p`, written to `out` (nlocal
+/// entries); 0 outside the group `groupbit` and for types in neither phase. `mass`: per-type
+/// masses, ntypes + 1 entries.
+#[no_mangle]
+pub extern "C" fn dmp_compute_heatgasliquid_t_atom(
+    p: *mut DmpHeatGasLiquid,
+    nlocal: c_int,
+    mask: *const c_int,
+    groupbit: c_int,
+    type_: *const c_int,
+    esph: *const f64,
+    mass: *const f64,
+    ntypes: c_int,
+    out: *mut f64,
+    err: *mut DmpError,
+) -> bool {
+    guard(err, || {
+        let hgl = heatgasliquid_ref(p)?;
+        let n = nlocal.max(0) as usize;
+        let esph = slice(esph, n);
+        if n > 0 && esph.is_empty() {
+            return Err(UserError("lammps-dmp: the atom style lacks the SPH per-atom arrays".into()));
+        }
+        let mass = slice(mass, ntypes.max(0) as usize + 1);
+        hgl.atom_temperatures(slice(mask, n), groupbit, slice(type_, n), esph, mass, slice_mut(out, n))
+    })
+}
+
 // ---------------------------------------------------------------------------------------
 // entry points into LAMMPS (implemented by the shim; exported from here because a cdylib
 // exports only Rust's symbols)

@@ -754,5 +754,7 @@ fn range_error(w: &str, position: usize, name: &str, ntypes: usize) -> UserError
     ))
 }
 
+mod temperature;
+
 #[cfg(test)]
 mod tests;

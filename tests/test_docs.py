@@ -6,7 +6,11 @@
    doc/plugin.md); a `meso` alias is named in its style's page. doc/README.md links every page,
    and every page has LAMMPS' sections (Syntax, Examples, Description, Restrictions, Related
    commands, Default).
-2. Every code block of a page is run, unless it is in the Syntax section (which shows
+   Every link in README.md and doc/*.md that points into the repository resolves (the file
+   exists; an #anchor names a heading of it, as GitHub makes anchors); README.md is at most 250
+   lines and links the page of every registered style and every report page (REPORT_PAGES, which
+   need not have the six sections).
+2. Every code block of a style page is run, unless it is in the Syntax section (which shows
    placeholders) or marked `<!-- doc-test: skip -->`:
    - a ```lammps block is put into a template deck (tests/doc_decks/<template>.lmp, at the line
      `#@example`; `#@box` stands for tests/doc_decks/box.lmp) and run by bin/lmp-dmp;
@@ -43,6 +47,13 @@ INSTALLED_PLUGIN = re.compile(r"/usr/lib/[a-z0-9_]+-linux-gnu[a-z0-9_]*/lammps/p
 SECTIONS = ["Syntax", "Examples", "Description", "Restrictions", "Related commands", "Default"]
 # pages that document no registered style but must exist
 EXTRA_PAGES = ["README.md", "lmp-dmp.md", "python.md"]
+# reports and reference pages without LAMMPS' six sections (their code blocks are not run; the
+# numbers in them are what the scripts they name printed)
+REPORT_PAGES = ["README.md", "conventions.md", "validation.md", "performance.md", "reliability.md",
+                "differences.md", "development.md", "install.md"]
+README = os.path.join(ROOT, "README.md")
+README_MAX_LINES = 250
+LINK = re.compile(r"\]\(([^()\s]+)\)")
 # registered styles whose pages are still to be written (issue #6's, by the engineer who wrote
 # the styles): each must get its page, and leave this list when it does
 PENDING = set()
@@ -226,6 +237,51 @@ def pages():
     return sorted(os.path.basename(p) for p in glob.glob(os.path.join(DOC, "*.md")))
 
 
+def external(target):
+    return re.match(r"^[a-z][a-z0-9+.-]*:", target) is not None
+
+
+def anchors(path):
+    """The anchors GitHub gives the headings of a Markdown file (lower case, punctuation other
+    than - and _ dropped, spaces to -, a repeated heading numbered -1, -2, ...)."""
+    seen, out = {}, set()
+    in_code = False
+    with open(path) as fh:
+        for line in fh:
+            if line.startswith("```"):
+                in_code = not in_code
+            m = None if in_code else re.match(r"^#{1,6}\s+(.*?)\s*#*\s*$", line)
+            if not m:
+                continue
+            slug = re.sub(r"[^\w\- ]", "", m.group(1).strip().lower()).replace(" ", "-")
+            k = seen.get(slug, 0)
+            seen[slug] = k + 1
+            out.add(slug if k == 0 else "%s-%d" % (slug, k))
+    return out
+
+
+def broken_links(path):
+    """[(target, what is wrong)] of the links of a Markdown file that point into the repository:
+    a file or folder that does not exist, or an anchor that no heading of the target has.
+    Links to other sites (http:, https:, mailto:) are not followed."""
+    with open(path) as fh:
+        text = fh.read()
+    # code spans and blocks show syntax, not links
+    text = re.sub(r"```.*?```", "", text, flags=re.S)
+    text = re.sub(r"`[^`\n]*`", "", text)
+    bad = []
+    for target in LINK.findall(text):
+        if external(target):
+            continue
+        file, _, anchor = target.partition("#")
+        dest = os.path.normpath(os.path.join(os.path.dirname(path), file)) if file else path
+        if not os.path.exists(dest):
+            bad.append((target, "no such file"))
+        elif anchor and dest.endswith(".md") and anchor not in anchors(dest):
+            bad.append((target, "no heading with the anchor #%s" % anchor))
+    return bad
+
+
 # ---------------------------------------------------------------------------------------
 
 
@@ -261,16 +317,33 @@ class DocPages(unittest.TestCase):
             if page != "README.md":
                 self.assertIn(page, linked, "doc/README.md does not link %s" % page)
         for page in pages():
-            with open(os.path.join(DOC, page)) as fh:
-                text = fh.read()
-            for target in re.findall(r"\]\(([^)#:]+)(?:#[^)]*)?\)", text):
+            for target, problem in broken_links(os.path.join(DOC, page)):
                 with self.subTest(page=page, link=target):
-                    self.assertTrue(os.path.exists(os.path.normpath(os.path.join(DOC, target))),
-                                    "doc/%s links %s, which does not exist" % (page, target))
+                    self.fail("doc/%s links %s: %s" % (page, target, problem))
+
+    def test_readme_is_short_and_its_links_resolve(self):
+        with open(README) as fh:
+            text = fh.read()
+        n = len(text.splitlines())
+        self.assertLessEqual(n, README_MAX_LINES, "README.md has %d lines, at most %d" % (n, README_MAX_LINES))
+        links = [t for t in LINK.findall(text) if not external(t)]
+        self.assertGreater(len(links), 20, "README.md links fewer pages than it should")
+        for target, problem in broken_links(README):
+            with self.subTest(link=target):
+                self.fail("README.md links %s: %s" % (target, problem))
+
+    def test_readme_links_every_style_page_and_report(self):
+        with open(README) as fh:
+            linked = {os.path.normpath(t.split("#")[0]) for t in LINK.findall(fh.read()) if not external(t)}
+        want = {page_of(k, n) for k, n, _ in registered_styles()} | set(REPORT_PAGES) - {"README.md"}
+        want |= {"README.md", "lmp-dmp.md", "python.md"}
+        for page in sorted(want):
+            with self.subTest(page=page):
+                self.assertIn(os.path.join("doc", page), linked, "README.md does not link doc/%s" % page)
 
     def test_pages_have_the_lammps_sections(self):
         for page in pages():
-            if page == "README.md":
+            if page in REPORT_PAGES:
                 continue
             with self.subTest(page=page):
                 sections, blocks = parse_page(os.path.join(DOC, page))
@@ -331,7 +404,7 @@ def _make(page):
 
 
 for _page in pages():
-    if _page != "README.md":
+    if _page not in REPORT_PAGES:
         setattr(DocPages, "test_examples_of_" + re.sub(r"\W", "_", _page[:-3]), _make(_page))
 
 if __name__ == "__main__":

@@ -7,7 +7,7 @@
 //!
 //! `cargo test --release fuzz` runs each property `DMP_FUZZ_CASES` times (default 2000, a few
 //! seconds in all; tests/run-all uses the default). A longer run:
-//! `DMP_FUZZ_CASES=200000 cargo test --release fuzz` (see README, Reliability).
+//! `DMP_FUZZ_CASES=200000 cargo test --release fuzz` (see doc/reliability.md).
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};

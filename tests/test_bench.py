@@ -42,7 +42,7 @@ class BenchmarkScript(unittest.TestCase):
                 self.assertLessEqual(r[b]["cpu_Pair"], r[b]["Pair"] * 1.01)
             self.assertAlmostEqual(r["ratio"]["Pair"], r["dmp"]["Pair"] / r["upstream"]["Pair"])
             # same deck, same physics: the runs end at the same thermo state, to the upstream
-            # first-step difference (stale ghost vest in upstream, README) at most
+            # first-step difference (stale ghost vest in upstream, doc/differences.md) at most
             self.assertLess(r["thermo_last_maxrel"], 0.05)
         with open(os.path.join(out, "report.md")) as fh:
             text = fh.read()

@@ -1,7 +1,7 @@
 """The heated-channel validation (examples/heated_channel, the paper's Sec. 7.2) in its coarse
 form: 20 particle spacings across, m = mu(Tc)/mu(Th) = 1, 2, 5, on 2 ranks.
 
-Tolerances: the errors are first order in the spacing (README: 0.033/0.038/0.045 at 20
+Tolerances: the errors are first order in the spacing (doc/validation.md: 0.033/0.038/0.045 at 20
 spacings, about half at 40), so the bounds below sit ~1.5x above what 20 spacings give and
 fail for a flow without the temperature dependence (m = 5 against the m = 1 profile: 0.23) or
 a slip wall (the zero-velocity walls placed half a spacing off: 0.14).

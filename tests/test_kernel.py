@@ -48,7 +48,7 @@ def last(r):
 
 def box_deck():
     """benchmarks/box.lmp with full-precision thermo and a priming `run 0` (after it, upstream
-    too sends the ghosts their vest: see README, where lammps-dmp differs from upstream)."""
+    too sends the ghosts their vest: see doc/differences.md)."""
     with open(BOX) as fh:
         deck = fh.read()
     deck = deck.replace("thermo_modify norm no", "thermo_modify norm no format float %.16g")

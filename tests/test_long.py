@@ -9,7 +9,7 @@ water_collapse, with no NaN and the energy drift inside a stated bound.
     BOX_CROSSINGS sound crossings of the box (2 in CI; `DMP_LONG=1`: 20, but 6 for sph/lj: its
     inviscid box ends at step 4794 of 12800, 7.5 crossings, with the error for an atom whose
     energy the growing particle noise drained below zero, while the total is still conserved;
-    halving dt, twice, does not keep it going to 20 crossings; see the README's note on
+    halving dt, twice, does not keep it going to 20 crossings; see doc/pair_sph_nasgliquid.md's note on
     inviscid runs).
 (b) Upstream's water_collapse (Debian's source package, the deck's physics unchanged: only its
     dump is dropped, its thermo printed every 100 steps (500 in the long form) at full precision, and the run shortened
@@ -75,7 +75,7 @@ EOS = {
     "taitwater": ("sph/taitwater", "1.0 10.0 0.0 %g" % H, 1.0, 1.0, 10.0),
     "idealgas": ("sph/idealgas", "0.0 %g" % H, 1.0, 100.0, math.sqrt(1.4 * 0.4 * 100.0)),
     "lj": ("sph/lj", "0.0 %g" % H, 0.6, 2.0, None),
-    # the README's small NASG set at P = 0: c^2 = gamma Pinf / (rho (1 - b rho)) = 119
+    # the small NASG set of doc/pair_sph_nasgliquid.md's example at P = 0: c^2 = gamma Pinf / (rho (1 - b rho)) = 119
     "nasgliquid": ("sph/nasgliquid", "12.0 0.0 %g 2.0 1.5 1.19 70 0.3 -2 0.1" % H, 1.0, 304.9, math.sqrt(119.0)),
 }
 

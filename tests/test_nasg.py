@@ -568,7 +568,7 @@ class CavityCollapse(unittest.TestCase):
         curve down to 0.4 R0 within 5 % of the incompressible cylindrical Rayleigh solution
         with R_inf = 10 R0; the kinetic energy never above the work of the pressure (no
         growing noise). Measured at this resolution: 3.2 % and 3.5 %; at R0/12 and R0/16 1.0 %
-        and 1.1-1.2 % (README): resolution dominates here, alpha = 0.03 adds about 1 %."""
+        and 1.1-1.2 % (doc/validation.md): resolution dominates here, alpha = 0.03 adds about 1 %."""
         out = lmptest.workdir("nasg_cavity")
         script = os.path.join(lmptest.ROOT, "examples", "nasg_cavity", "collapse.py")
         t0 = time.time()

@@ -1,5 +1,5 @@
 """Smoke test of the speed/accuracy trade script (benchmarks/trade.py): not a timing test, and
-not the study itself (README, *Speed and accuracy*). It runs each case on a tiny grid, 1 rank,
+not the study itself (doc/performance.md, *Speed and accuracy*). It runs each case on a tiny grid, 1 rank,
 and checks that the reports hold what the script promises: cost as particle-steps (the LAMMPS
 log's steps times atoms), CPU and wall time, and errors that are the example's own (the heated
 channel's comparison is channel.py's) and sensible: below the coarse-resolution bounds of the

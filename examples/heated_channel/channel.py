@@ -18,7 +18,7 @@ channel against the analytic curves; needs python3-matplotlib) into --out.
 
 Usage: channel.py [--preset coarse|full] [--ny N] [--np N] [--out DIR] [--m 1 2 5]
   coarse: ny = 20 particle spacings across, about 10 s on 2 cores (CI runs it)
-  full:   ny = 20, 40 and 80 (the resolution study of the README), about 7 min
+  full:   ny = 20, 40 and 80 (the resolution study of doc/validation.md), about 7 min
 """
 import argparse
 import json

@@ -50,7 +50,7 @@ EXTRA_PAGES = ["README.md", "lmp-dmp.md", "python.md"]
 # reports and reference pages without LAMMPS' six sections (their code blocks are not run; the
 # numbers in them are what the scripts they name printed)
 REPORT_PAGES = ["README.md", "conventions.md", "validation.md", "performance.md", "reliability.md",
-                "differences.md", "development.md", "install.md"]
+                "differences.md", "development.md", "install.md", "platforms.md"]
 README = os.path.join(ROOT, "README.md")
 README_MAX_LINES = 250
 LINK = re.compile(r"\]\(([^()\s]+)\)")

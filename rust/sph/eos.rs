@@ -1,8 +1,8 @@
 //! Equations of state of the SPH pair styles, as pure functions of one particle's state.
 //!
 //! `rho` is the particle's density, `esph` its internal energy (extensive), `mass` its
-//! mass and `cv` its heat capacity per unit mass, as stored by `atom_style sph`; `e` is the
-//! specific internal energy esph/mass.
+//! mass and `cv` its heat capacity (extensive: mass times specific heat, so T = esph/cv), as
+//! stored by `atom_style sph` (doc/conventions.md); `e` is the specific internal energy esph/mass.
 
 /// Tait's equation of state for a weakly compressible liquid: P = B[(ρ/ρ₀)⁷ − 1].
 /// Returns P/ρ², the quantity the momentum equation uses.

@@ -139,6 +139,28 @@ fn guard(err: *mut DmpError, f: impl FnOnce() -> Result<(), UserError>) -> bool 
     }
 }
 
+/// The outcome of a check that may warn, as the shim reads it: 1 and the text in `warning`
+/// when `check` gave a warning, 0 when it gave none, -1 and `err` when it failed.
+fn warning_outcome(
+    err: *mut DmpError,
+    warning: *mut DmpError,
+    check: impl FnOnce() -> Result<Option<String>, UserError>,
+) -> c_int {
+    let mut warned = false;
+    let ok = guard(err, || {
+        if let Some(msg) = check()? {
+            write_error(warning, &msg);
+            warned = true;
+        }
+        Ok(())
+    });
+    if !ok {
+        -1
+    } else {
+        warned as c_int
+    }
+}
+
 /// A slice over `n` elements at `p`; empty when `n` is 0 or `p` is null.
 fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
     if n == 0 || p.is_null() {
@@ -382,21 +404,11 @@ pub extern "C" fn dmp_pair_dt_check(
     warning: *mut DmpError,
     err: *mut DmpError,
 ) -> c_int {
-    let mut warned = false;
-    let ok = guard(err, || {
+    warning_outcome(err, warning, || {
         let pair = pair_ref(p)?;
         let stats = slice(stats as *const [f64; 3], ntypes.max(0) as usize + 1);
-        if let Some(msg) = pair.dt_check(stats, dt, dimension == 3) {
-            write_error(warning, &msg);
-            warned = true;
-        }
-        Ok(())
-    });
-    if !ok {
-        -1
-    } else {
-        warned as c_int
-    }
+        Ok(pair.dt_check(stats, dt, dimension == 3))
+    })
 }
 
 /// `sph/rhosum`: 1 if the density of the owned atoms was recomputed, 0 if not, -1 on error.
@@ -798,20 +810,10 @@ pub extern "C" fn dmp_bond_kv_dt_check(
     warning: *mut DmpError,
     err: *mut DmpError,
 ) -> c_int {
-    let mut warned = false;
-    let ok = guard(err, || {
+    warning_outcome(err, warning, || {
         let kv = bond_kv_ref(p)?;
-        if let Some(msg) = kv.dt_check(slice(mass_min, nbondtypes.max(0) as usize + 1), dt) {
-            write_error(warning, &msg);
-            warned = true;
-        }
-        Ok(())
-    });
-    if !ok {
-        -1
-    } else {
-        warned as c_int
-    }
+        Ok(kv.dt_check(slice(mass_min, nbondtypes.max(0) as usize + 1), dt))
+    })
 }
 
 /// The coefficients of bond type `btype` (false, outputs untouched, if it is not set).
@@ -1021,21 +1023,11 @@ pub extern "C" fn dmp_heatgasliquid_dt_check(
     warning: *mut DmpError,
     err: *mut DmpError,
 ) -> c_int {
-    let mut warned = false;
-    let ok = guard(err, || {
+    warning_outcome(err, warning, || {
         let hgl = heatgasliquid_ref(p)?;
         let n1 = ntypes.max(0) as usize + 1;
-        if let Some(msg) = hgl.dt_warning(slice(rho_min, n1), slice(mass, n1), dt, dimension == 3) {
-            write_error(warning, &msg);
-            warned = true;
-        }
-        Ok(())
-    });
-    if !ok {
-        -1
-    } else {
-        warned as c_int
-    }
+        Ok(hgl.dt_warning(slice(rho_min, n1), slice(mass, n1), dt, dimension == 3))
+    })
 }
 
 /// One evaluation: adds the heat exchange to `desph`; `cutsq` the style's (ntypes+1)² squared

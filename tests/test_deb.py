@@ -47,7 +47,9 @@ def multiarch():
 
 def clean_env():
     """The environment of a user who has only installed the package."""
-    e = {k: v for k, v in os.environ.items() if k not in ("DMP_PLUGIN", "DMP_LMP", "LD_PRELOAD", "PYTHONPATH")}
+    # (and Python writes byte code: the package must remove it again)
+    e = {k: v for k, v in os.environ.items()
+         if k not in ("DMP_PLUGIN", "DMP_LMP", "LD_PRELOAD", "PYTHONPATH", "PYTHONDONTWRITEBYTECODE")}
     e["PATH"] = "/usr/local/bin:/usr/bin:/bin"
     return e
 

@@ -152,6 +152,14 @@ Description: SPH and discrete-multiphysics styles for Debian's LAMMPS (plugin)
  /$plugdir/libdmpplugin.so" loads it into a LAMMPS with a plugin command, and the
  lammps_dmp Python module into python3-lammps. Built for lammps $lammps_version.
 EOF
+# the byte code Python writes beside the module when root imports it is not in the package's
+# file list: remove it with the package, as py3clean does for Debian's Python packages
+cat > "$stage/DEBIAN/prerm" <<'EOF'
+#!/bin/sh
+set -e
+rm -rf /usr/lib/python3/dist-packages/lammps_dmp/__pycache__
+EOF
+chmod 0755 "$stage/DEBIAN/prerm"
 (cd "$stage" && find usr -type f -print0 | sort -z | xargs -0 md5sum) > "$stage/DEBIAN/md5sums"
 
 deb=$out/lammps-dmp_${version}_${arch}.deb

@@ -90,8 +90,8 @@ fn main() {
 
     // 1. the C header of rust/ffi.rs, committed as cpp-shim/dmp_core.h (rewritten only when the
     //    ABI changed; the test suite fails if the committed copy is stale)
-    let cfg = cbindgen::Config::from_file(manifest.join("cbindgen.toml"))
-        .unwrap_or_else(|e| fail(&format!("cbindgen.toml: {e}")));
+    let cfg =
+        cbindgen::Config::from_file(manifest.join("cbindgen.toml")).unwrap_or_else(|e| fail(&format!("cbindgen.toml: {e}")));
     cbindgen::Builder::new()
         .with_config(cfg)
         .with_src(manifest.join("rust/ffi.rs"))

@@ -152,8 +152,7 @@ impl<'a> Args<'a> {
 
 /// A finite floating-point number in the syntax LAMMPS accepts (no `inf`/`nan`, no hex).
 pub fn parse_real(w: &str) -> Option<f64> {
-    let ok_chars = !w.is_empty()
-        && w.bytes().all(|b| b.is_ascii_digit() || matches!(b, b'+' | b'-' | b'.' | b'e' | b'E'));
+    let ok_chars = !w.is_empty() && w.bytes().all(|b| b.is_ascii_digit() || matches!(b, b'+' | b'-' | b'.' | b'e' | b'E'));
     if !ok_chars {
         return None;
     }
@@ -234,10 +233,7 @@ mod tests {
         let w = ["1", "1", "1000", "abc", "1.0", "0.04"];
         let a = Args::new("pair_style sph/taitwater", "pair_coeff", &w);
         let e = a.real(3, "c0", Bound::NonNegative).unwrap_err();
-        assert_eq!(
-            e.0,
-            "pair_style sph/taitwater: pair_coeff argument 4 (c0) must be a number >= 0, got 'abc'"
-        );
+        assert_eq!(e.0, "pair_style sph/taitwater: pair_coeff argument 4 (c0) must be a number >= 0, got 'abc'");
         let e = a.expect_count(&["I", "J", "h"]).unwrap_err();
         assert_eq!(e.0, "pair_style sph/taitwater: pair_coeff expects 3 arguments (I J h), got 6");
         let e = a.type_range(0, "I", 0).unwrap_err();

@@ -196,9 +196,7 @@ fn words<'a>(narg: c_int, arg: *const *const c_char) -> Result<Vec<&'a str>, Use
                 return Err(UserError("lammps-dmp: null argument".into()));
             }
             // SAFETY: LAMMPS passes NUL-terminated argument strings.
-            unsafe { CStr::from_ptr(p) }
-                .to_str()
-                .map_err(|_| UserError("lammps-dmp: argument is not valid UTF-8".into()))
+            unsafe { CStr::from_ptr(p) }.to_str().map_err(|_| UserError("lammps-dmp: argument is not valid UTF-8".into()))
         })
         .collect()
 }
@@ -353,11 +351,7 @@ pub extern "C" fn dmp_pair_compute(
         let (a, l) = unsafe { (&*atoms, &*list) };
         let nall = a.nall.max(0) as usize;
         let parts = particles(a);
-        let mut out = Rates {
-            f: vec3_mut(a.f, nall),
-            drho: slice_mut(a.drho, nall),
-            desph: slice_mut(a.desph, nall),
-        };
+        let mut out = Rates { f: vec3_mut(a.f, nall), drho: slice_mut(a.drho, nall), desph: slice_mut(a.desph, nall) };
         let mut req = VirialRequest::default();
         if !virial.is_null() {
             // SAFETY: as above.
@@ -492,7 +486,14 @@ pub extern "C" fn dmp_unpack(n: c_int, first: c_int, buf: *const f64, width: c_i
 /// Reverse communication of a per-atom quantity: `dst[list[k]*width ..] += buf[k*width ..]`.
 /// Returns the number of doubles read, -1 on a bad index (nothing is added past it).
 #[no_mangle]
-pub extern "C" fn dmp_unpack_add(n: c_int, list: *const c_int, buf: *const f64, width: c_int, nall: c_int, dst: *mut f64) -> c_int {
+pub extern "C" fn dmp_unpack_add(
+    n: c_int,
+    list: *const c_int,
+    buf: *const f64,
+    width: c_int,
+    nall: c_int,
+    dst: *mut f64,
+) -> c_int {
     let w = width.max(0) as usize;
     let idx = slice(list, n.max(0) as usize);
     let src = slice(buf, idx.len() * w);
@@ -872,7 +873,8 @@ pub extern "C" fn dmp_bond_kv_compute(
         // SAFETY: the shim passes valid structs for the duration of the call.
         let (a, t) = unsafe { (&*atoms, &*tally) };
         let nall = a.nall.max(0) as usize;
-        let view = BondAtoms { nlocal: a.nlocal.max(0) as usize, x: vec3(a.x, nall), v: vec3(a.v, nall), tag: slice(a.tag, nall) };
+        let view =
+            BondAtoms { nlocal: a.nlocal.max(0) as usize, x: vec3(a.x, nall), v: vec3(a.v, nall), tag: slice(a.tag, nall) };
         let f = vec3_mut(a.f, nall);
         let bonds = slice(bondlist as *const [c_int; 3], nbondlist.max(0) as usize);
         let newton = newton != 0;
@@ -1181,7 +1183,6 @@ fn non_finite_error(a: &DmpIntegrate, stage: c_int, bad: integrate::NonFinite) -
         bad.field, a.ntimestep
     ))
 }
-
 
 /// The `ERROR:` text for an atom whose velocity would carry it out of its neighbours' reach.
 fn runaway_error(a: &DmpIntegrate, r: Runaway) -> UserError {

@@ -46,10 +46,25 @@ fn word() -> impl Strategy<Value = String> {
         Just("inf".to_string()),
         "[-+.eE0-9*]{0,8}",
         "\\PC{0,6}",
-        prop::sample::select(vec!["liquid", "gas", "gamma", "R", "molar_mass", "mean", "harmonic",
-                                  "arithmetic", "type", "none", "arrhenius", "Constant", "andrade",
-                                  "sutherland", "powerlaw", "PowerLawGas"])
-            .prop_map(str::to_string),
+        prop::sample::select(vec![
+            "liquid",
+            "gas",
+            "gamma",
+            "R",
+            "molar_mass",
+            "mean",
+            "harmonic",
+            "arithmetic",
+            "type",
+            "none",
+            "arrhenius",
+            "Constant",
+            "andrade",
+            "sutherland",
+            "powerlaw",
+            "PowerLawGas"
+        ])
+        .prop_map(str::to_string),
     ]
 }
 
@@ -180,10 +195,7 @@ fn fuzz_pair_style_settings_and_coeff() {
 #[test]
 fn fuzz_heatgasliquid_settings_and_coeff() {
     // a valid head, so the fuzzed words reach the keyword parser as well
-    let head = prop::sample::select(vec![
-        vec![],
-        vec!["liquid", "1", "0.6", "293.15", "0.0", "0.0418", "gas", "2", "0.025"],
-    ]);
+    let head = prop::sample::select(vec![vec![], vec!["liquid", "1", "0.6", "293.15", "0.0", "0.0418", "gas", "2", "0.025"]]);
     runner()
         .run(&(head, words(12), words(4), 0usize..5), |(head, tail, coeff, ntypes)| {
             let mut h = HeatGasLiquid::new();
@@ -299,8 +311,16 @@ fn fuzz_nasg_state_inside_its_domain() {
     let pos = |lo: f64, hi: f64| (lo.ln()..hi.ln()).prop_map(f64::exp);
     runner()
         .run(
-            &(1.01f64..3.0, prop_oneof![Just(0.0), pos(1e-3, 1e10)], prop_oneof![Just(0.0), pos(1e-6, 1e-2)],
-              -1e7f64..1e7, pos(1e-2, 1e4), 0.0f64..0.999, pos(1e-3, 1e4), pos(1e-6, 1e6)),
+            &(
+                1.01f64..3.0,
+                prop_oneof![Just(0.0), pos(1e-3, 1e10)],
+                prop_oneof![Just(0.0), pos(1e-6, 1e-2)],
+                -1e7f64..1e7,
+                pos(1e-2, 1e4),
+                0.0f64..0.999,
+                pos(1e-3, 1e4),
+                pos(1e-6, 1e6),
+            ),
             |(gamma, p_inf, b, q, cv, frac, rho_scale, t)| {
                 let n = NasgParams { gamma, p_inf, b, q, q_prime: 0.0, cv, cp: gamma * cv };
                 let rho = if b > 0.0 { frac.max(1e-6) / b } else { rho_scale };
@@ -326,8 +346,18 @@ fn fuzz_heatgasliquid_temperature_laws_and_means() {
     let pos = |lo: f64, hi: f64| (lo.ln()..hi.ln()).prop_map(f64::exp);
     runner()
         .run(
-            &(-1e9f64..1e9, -1e4f64..1e4, -1e9f64..1e9, pos(1e-9, 1e9), pos(1e-12, 1e6), pos(1e-3, 1e3),
-              1.0001f64..3.0, pos(1e-3, 1e5), pos(1e-6, 1e6), pos(1e-6, 1e6)),
+            &(
+                -1e9f64..1e9,
+                -1e4f64..1e4,
+                -1e9f64..1e9,
+                pos(1e-9, 1e9),
+                pos(1e-12, 1e6),
+                pos(1e-3, 1e3),
+                1.0001f64..3.0,
+                pos(1e-3, 1e5),
+                pos(1e-6, 1e6),
+                pos(1e-6, 1e6),
+            ),
             |(e, t0, e0, cp, mass, molar, gamma, r, kl, kg)| {
                 prop_assert!(liquid_temperature(e, t0, e0, cp).is_finite());
                 prop_assert!(gas_temperature(e, mass, molar, gamma, r).is_finite());
@@ -348,8 +378,13 @@ fn fuzz_bond_kv_force() {
     let pos = |lo: f64, hi: f64| (lo.ln()..hi.ln()).prop_map(f64::exp);
     runner()
         .run(
-            &(prop_oneof![Just(0.0), pos(1e-6, 1e12)], prop_oneof![Just(0.0), pos(1e-6, 1e6)],
-              prop_oneof![Just(0.0), pos(1e-6, 1e6)], prop_oneof![Just(0.0), pos(1e-6, 1e6)], -1e6f64..1e6),
+            &(
+                prop_oneof![Just(0.0), pos(1e-6, 1e12)],
+                prop_oneof![Just(0.0), pos(1e-6, 1e6)],
+                prop_oneof![Just(0.0), pos(1e-6, 1e6)],
+                prop_oneof![Just(0.0), pos(1e-6, 1e6)],
+                -1e6f64..1e6,
+            ),
             |(k, r0, b, r, rdot)| {
                 let c = KvCoeff { k, r0, b };
                 let f = kelvin_voigt_force(&c, r, rdot * r);
@@ -389,8 +424,16 @@ fn fuzz_pair_styles_refuse_or_return_finite_rates() {
     let coord = || prop_oneof![3 => -1.0f64..1.0, 1 => -1e6f64..1e6, 1 => any::<f64>()];
     runner()
         .run(
-            &(0usize..PairKind::ALL.len(), [state(), state()], [state(), state()], [state(), state()],
-              [coord(), coord(), coord()], [coord(), coord(), coord()], any::<bool>(), any::<bool>()),
+            &(
+                0usize..PairKind::ALL.len(),
+                [state(), state()],
+                [state(), state()],
+                [state(), state()],
+                [coord(), coord(), coord()],
+                [coord(), coord(), coord()],
+                any::<bool>(),
+                any::<bool>(),
+            ),
             |(k, rho, esph, cv, dx, dv, three_d, newton)| {
                 let kind = PairKind::ALL[k];
                 if matches!(kind, PairKind::RhoSum) {
@@ -405,7 +448,14 @@ fn fuzz_pair_styles_refuse_or_return_finite_rates() {
                 let x = [[0.0; 3], [dx[0] * 0.5 * h, dx[1] * 0.5 * h, if three_d { dx[2] * 0.5 * h } else { 0.0 }]];
                 let v = [[0.0; 3], dv];
                 let parts = Particles {
-                    nlocal: 2, x: &x, v: &v, rho: &rho, esph: &esph, cv: &cv, typ: &[1, 1], tag: &[1, 2],
+                    nlocal: 2,
+                    x: &x,
+                    v: &v,
+                    rho: &rho,
+                    esph: &esph,
+                    cv: &cv,
+                    typ: &[1, 1],
+                    tag: &[1, 2],
                     mass: &[0.0, 1.0],
                 };
                 let (mut f, mut drho, mut desph) = ([[0.0; 3]; 2], [0.0; 2], [0.0; 2]);
@@ -419,12 +469,24 @@ fn fuzz_pair_styles_refuse_or_return_finite_rates() {
                     let tame = |v: &f64| !v.is_finite() || *v == 0.0 || (1e-100..=1e100).contains(&v.abs());
                     let physical = dx.iter().chain(dv.iter()).all(|c| c.abs() <= 1e6)
                         && rho.iter().chain(esph.iter()).chain(cv.iter()).all(tame);
-                    prop_assert!(finite || !physical,
-                                 "{kind:?}: rho {rho:?} esph {esph:?} cv {cv:?} x {x:?} v {v:?}: f {f:?} drho {drho:?} desph {desph:?}");
+                    prop_assert!(
+                        finite || !physical,
+                        "{kind:?}: rho {rho:?} esph {esph:?} cv {cv:?} x {x:?} v {v:?}: f {f:?} drho {drho:?} desph {desph:?}"
+                    );
                     let (mut xs, mut vs, mut vest, mut r, mut e) = (x, v, v, rho, esph);
                     let atoms = crate::integrate::SphAtoms {
-                        mask: &[1, 1], x: &mut xs, v: &mut vs, f: &f, vest: &mut vest, rho: &mut r, drho: &drho,
-                        esph: &mut e, desph: &desph, typ: &[1, 1], mass: &[0.0, 1.0], rmass: &[],
+                        mask: &[1, 1],
+                        x: &mut xs,
+                        v: &mut vs,
+                        f: &f,
+                        vest: &mut vest,
+                        rho: &mut r,
+                        drho: &drho,
+                        esph: &mut e,
+                        desph: &desph,
+                        typ: &[1, 1],
+                        mass: &[0.0, 1.0],
+                        rmass: &[],
                     };
                     prop_assert_eq!(crate::integrate::check_rates(&atoms, 1, true).is_ok(), finite);
                 }

@@ -294,15 +294,7 @@ pub enum AtomQuantity {
 }
 
 /// Fill `out` for the owned atoms: the quantity in the group, 0 outside it.
-pub fn atom_quantity(
-    q: AtomQuantity,
-    mask: &[i32],
-    groupbit: i32,
-    rho: &[f64],
-    esph: &[f64],
-    cv: &[f64],
-    out: &mut [f64],
-) {
+pub fn atom_quantity(q: AtomQuantity, mask: &[i32], groupbit: i32, rho: &[f64], esph: &[f64], cv: &[f64], out: &mut [f64]) {
     for i in 0..mask.len() {
         out[i] = if mask[i] & groupbit == 0 {
             0.0
@@ -340,8 +332,18 @@ mod tests {
         let n = 100;
         for _ in 0..n {
             let mut a = SphAtoms {
-                mask: &mask, x: &mut x, v: &mut v, f: &f, vest: &mut vest, rho: &mut rho, drho: &drho,
-                esph: &mut e, desph: &de, typ: &typ, mass: &mass, rmass: &[],
+                mask: &mask,
+                x: &mut x,
+                v: &mut v,
+                f: &f,
+                vest: &mut vest,
+                rho: &mut rho,
+                drho: &drho,
+                esph: &mut e,
+                desph: &de,
+                typ: &typ,
+                mass: &mass,
+                rmass: &[],
             };
             sph_initial(&mut a, 1, s);
             sph_final(&mut a, 1, s, f64::INFINITY).unwrap();
@@ -361,8 +363,18 @@ mod tests {
         let (mut x, mut v, f, mut vest) = ([[0.0; 3]], [[1.0; 3]], [[1.0; 3]], [[0.0; 3]]);
         let (mut rho, drho, mut e, de) = ([1.0], [1.0], [1.0], [1.0]);
         let mut a = SphAtoms {
-            mask: &mask, x: &mut x, v: &mut v, f: &f, vest: &mut vest, rho: &mut rho, drho: &drho,
-            esph: &mut e, desph: &de, typ: &[1], mass: &[0.0, 1.0], rmass: &[],
+            mask: &mask,
+            x: &mut x,
+            v: &mut v,
+            f: &f,
+            vest: &mut vest,
+            rho: &mut rho,
+            drho: &drho,
+            esph: &mut e,
+            desph: &de,
+            typ: &[1],
+            mass: &[0.0, 1.0],
+            rmass: &[],
         };
         sph_initial(&mut a, 1, Step { dtf: 0.5, dtv: 1.0, dth: 0.5 });
         stationary_half(&mut a, 1, Step { dtf: 0.5, dtv: 1.0, dth: 0.5 }).unwrap();
@@ -381,9 +393,14 @@ mod tests {
     #[test]
     fn non_finite_values_are_found_in_every_field() {
         let s = Step { dtf: 0.5, dtv: 1.0, dth: 0.5 };
-        for (field, bad) in [("force f", f64::NAN), ("density rate drho", f64::INFINITY),
-                             ("energy rate desph", f64::NEG_INFINITY), ("velocity v", f64::NAN),
-                             ("density rho", f64::INFINITY), ("energy esph", f64::NAN)] {
+        for (field, bad) in [
+            ("force f", f64::NAN),
+            ("density rate drho", f64::INFINITY),
+            ("energy rate desph", f64::NEG_INFINITY),
+            ("velocity v", f64::NAN),
+            ("density rho", f64::INFINITY),
+            ("energy esph", f64::NAN),
+        ] {
             let mask = [1, 1, 1, 0];
             let (mut x, mut v, mut f, mut vest) = ([[0.0; 3]; 4], [[1.0; 3]; 4], [[1.0; 3]; 4], [[0.0; 3]; 4]);
             let (mut rho, mut drho, mut e, mut de) = ([1.0; 4], [0.5; 4], [1.0; 4], [0.1; 4]);
@@ -398,8 +415,18 @@ mod tests {
                 _ => e[2] = bad,
             }
             let mut a = SphAtoms {
-                mask: &mask, x: &mut x, v: &mut v, f: &f, vest: &mut vest, rho: &mut rho, drho: &drho,
-                esph: &mut e, desph: &de, typ: &[1; 4], mass: &[0.0, 1.0], rmass: &[],
+                mask: &mask,
+                x: &mut x,
+                v: &mut v,
+                f: &f,
+                vest: &mut vest,
+                rho: &mut rho,
+                drho: &drho,
+                esph: &mut e,
+                desph: &de,
+                typ: &[1; 4],
+                mass: &[0.0, 1.0],
+                rmass: &[],
             };
             let got = match field {
                 "force f" | "density rate drho" | "energy rate desph" => {
@@ -427,8 +454,18 @@ mod tests {
         let (mut x, mut v, f, mut vest) = ([[0.0; 3]; 2], [[1e300; 3]; 2], [[-1e300; 3]; 2], [[0.0; 3]; 2]);
         let (mut rho, drho, mut e, de) = ([1.0; 2], [1e300; 2], [1.0; 2], [-1e300; 2]);
         let mut a = SphAtoms {
-            mask: &mask, x: &mut x, v: &mut v, f: &f, vest: &mut vest, rho: &mut rho, drho: &drho,
-            esph: &mut e, desph: &de, typ: &[1; 2], mass: &[0.0, 1.0], rmass: &[],
+            mask: &mask,
+            x: &mut x,
+            v: &mut v,
+            f: &f,
+            vest: &mut vest,
+            rho: &mut rho,
+            drho: &drho,
+            esph: &mut e,
+            desph: &de,
+            typ: &[1; 2],
+            mass: &[0.0, 1.0],
+            rmass: &[],
         };
         // large finite values whose sum overflows are not reported
         assert_eq!(check_rates(&a, 1, true), Ok(()));
@@ -443,8 +480,18 @@ mod tests {
         let (mut x, mut v, f, mut vest) = ([[0.0; 3]], [[1.7e308, 0.0, 0.0]], [[1.7e308, 0.0, 0.0]], [[0.0; 3]]);
         let (mut rho, drho, mut e, de) = ([1.0], [0.0], [1.0], [0.0]);
         let mut a = SphAtoms {
-            mask: &mask, x: &mut x, v: &mut v, f: &f, vest: &mut vest, rho: &mut rho, drho: &drho,
-            esph: &mut e, desph: &de, typ: &[1], mass: &[0.0, 1.0], rmass: &[],
+            mask: &mask,
+            x: &mut x,
+            v: &mut v,
+            f: &f,
+            vest: &mut vest,
+            rho: &mut rho,
+            drho: &drho,
+            esph: &mut e,
+            desph: &de,
+            typ: &[1],
+            mass: &[0.0, 1.0],
+            rmass: &[],
         };
         let FinalFault::NonFinite(got) = sph_final(&mut a, 1, Step { dtf: 1.0, dtv: 1.0, dth: 1.0 }, 2.0).unwrap_err() else {
             panic!("an infinite velocity is a non-finite value first")
@@ -465,8 +512,18 @@ mod tests {
         v[3] = [1e160, 1e160, 0.0]; // |v|^2 overflows: a KinEng of inf
         let (mut rho, drho, mut e, de) = ([1.0; 4], [0.0; 4], [1.0; 4], [0.0; 4]);
         let mut a = SphAtoms {
-            mask: &mask, x: &mut x, v: &mut v, f: &f, vest: &mut vest, rho: &mut rho, drho: &drho,
-            esph: &mut e, desph: &de, typ: &[1; 4], mass: &[0.0, 1.0], rmass: &[],
+            mask: &mask,
+            x: &mut x,
+            v: &mut v,
+            f: &f,
+            vest: &mut vest,
+            rho: &mut rho,
+            drho: &drho,
+            esph: &mut e,
+            desph: &de,
+            typ: &[1; 4],
+            mass: &[0.0, 1.0],
+            rmass: &[],
         };
         let s = Step { dtf: 5e-4, dtv: 1e-3, dth: 5e-4 };
         let got = sph_final(&mut a, 1, s, 2.0).unwrap_err();

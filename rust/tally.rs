@@ -31,14 +31,7 @@ impl Tally for VirialTally<'_> {
     #[inline]
     fn pair(&mut self, i: usize, j: usize, fpair: f64, del: [f64; 3]) {
         let [dx, dy, dz] = del;
-        let v = [
-            dx * dx * fpair,
-            dy * dy * fpair,
-            dz * dz * fpair,
-            dx * dy * fpair,
-            dx * dz * fpair,
-            dy * dz * fpair,
-        ];
+        let v = [dx * dx * fpair, dy * dy * fpair, dz * dz * fpair, dx * dy * fpair, dx * dz * fpair, dy * dz * fpair];
         self.add(i, j, v);
     }
 
@@ -113,7 +106,12 @@ mod tests {
         // a central force gives what `pair` gives
         let (mut a, mut b) = ([0.0; 6], [0.0; 6]);
         VirialTally { nlocal: 1, newton: false, global: Some(&mut a), per_atom: None }.pair(0, 1, 0.5, [2.0, -1.0, 4.0]);
-        VirialTally { nlocal: 1, newton: false, global: Some(&mut b), per_atom: None }.pair_xyz(0, 1, [1.0, -0.5, 2.0], [2.0, -1.0, 4.0]);
+        VirialTally { nlocal: 1, newton: false, global: Some(&mut b), per_atom: None }.pair_xyz(
+            0,
+            1,
+            [1.0, -0.5, 2.0],
+            [2.0, -1.0, 4.0],
+        );
         assert_eq!(a, b);
     }
 

@@ -113,14 +113,8 @@ mod tests {
     fn tally_one(nlocal: usize, newton: bool, i: usize, j: usize) -> (f64, [f64; 6], Vec<f64>, Vec<[f64; 6]>) {
         let (mut e, mut g) = (0.0, [0.0; 6]);
         let (mut ea, mut va) = (vec![0.0; 2], vec![[0.0; 6]; 2]);
-        let mut t = EvTally {
-            nlocal,
-            newton,
-            energy: Some(&mut e),
-            virial: Some(&mut g),
-            eatom: Some(&mut ea),
-            vatom: Some(&mut va),
-        };
+        let mut t =
+            EvTally { nlocal, newton, energy: Some(&mut e), virial: Some(&mut g), eatom: Some(&mut ea), vatom: Some(&mut va) };
         t.bond(i, j, 3.0, 2.0, [1.0, 2.0, 0.5]);
         (e, g, ea, va)
     }

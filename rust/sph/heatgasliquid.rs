@@ -308,10 +308,7 @@ impl HeatGasLiquid {
         let (jlo, jhi) = a.type_range(1, "J", self.n)?;
         let h = a.real(2, "h", Bound::Positive)?;
         if !(ilo..=ihi).any(|i| jlo.max(i) <= jhi) {
-            return Err(a.error(format!(
-                "pair_coeff {} {} sets no type pair (I must not exceed J)",
-                words[0], words[1]
-            )));
+            return Err(a.error(format!("pair_coeff {} {} sets no type pair (I must not exceed J)", words[0], words[1])));
         }
         // every type of a pair this line sets must have a phase: say so before anything is changed
         for i in ilo..=ihi {
@@ -389,9 +386,7 @@ impl HeatGasLiquid {
     }
 
     fn settings_or_err(&self) -> Result<&Settings> {
-        self.settings
-            .as_ref()
-            .ok_or_else(|| UserError(format!("{STYLE}: lammps-dmp internal error: used before pair_style")))
+        self.settings.as_ref().ok_or_else(|| UserError(format!("{STYLE}: lammps-dmp internal error: used before pair_style")))
     }
 
     /// dE/dT per unit mass of a particle of type `t` (mass `m`): C_p,l/m or R/(M(γ − 1)).
@@ -520,9 +515,7 @@ impl HeatGasLiquid {
                 let tag = p.tag.get(k).copied().unwrap_or(-1);
                 let rho = p.rho[k];
                 if !(rho > 0.0 && rho.is_finite()) {
-                    return Err(UserError(format!(
-                        "{STYLE}: atom {tag} has density rho = {rho:?}; SPH needs a finite rho > 0"
-                    )));
+                    return Err(UserError(format!("{STYLE}: atom {tag} has density rho = {rho:?}; SPH needs a finite rho > 0")));
                 }
                 if !(temp.is_finite() && temp >= 0.0) {
                     return Err(UserError(format!(
@@ -617,10 +610,9 @@ pub fn parse_settings(words: &[&str], ntypes: usize) -> Result<Settings> {
             }
         };
         if let Some(&(_, first)) = seen.iter().find(|(w, _)| *w == key) {
-            return Err(a.error(format!(
-                "pair_style keyword '{key}' is given twice (arguments {first} and {}): give it once",
-                k + 1
-            )));
+            return Err(
+                a.error(format!("pair_style keyword '{key}' is given twice (arguments {first} and {}): give it once", k + 1))
+            );
         }
         seen.push((key, k + 1));
         if k + values >= words.len() {
@@ -666,10 +658,9 @@ pub fn parse_settings(words: &[&str], ntypes: usize) -> Result<Settings> {
                     "arithmetic" => MeanKind::Arithmetic,
                     "harmonic" => MeanKind::Harmonic,
                     w => {
-                        return Err(a.error(format!(
-                            "pair_style argument {} (mean) must be arithmetic or harmonic, got '{w}'",
-                            k + 2
-                        )))
+                        return Err(
+                            a.error(format!("pair_style argument {} (mean) must be arithmetic or harmonic, got '{w}'", k + 2))
+                        )
                     }
                 })
             }
@@ -715,11 +706,7 @@ fn range_form(a: &Args, k: usize, name: &str, ntypes: usize) -> Result<String> {
         return Err(range_error(w, k + 1, name, ntypes));
     }
     if parse_type_range(w, usize::MAX).is_none() {
-        return Err(a.error(format!(
-            "{} argument {} ({name}) must be an atom type or type range, got '{w}'",
-            a.command,
-            k + 1
-        )));
+        return Err(a.error(format!("{} argument {} ({name}) must be an atom type or type range, got '{w}'", a.command, k + 1)));
     }
     Ok(w.to_string())
 }

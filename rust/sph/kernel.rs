@@ -164,11 +164,7 @@ pub fn lucy_w(r: f64, h: f64, three_d: bool) -> f64 {
         return 0.0;
     }
     let q = r / h;
-    let c = if three_d {
-        105.0 / (16.0 * std::f64::consts::PI * h * h * h)
-    } else {
-        5.0 / (std::f64::consts::PI * h * h)
-    };
+    let c = if three_d { 105.0 / (16.0 * std::f64::consts::PI * h * h * h) } else { 5.0 / (std::f64::consts::PI * h * h) };
     c * (1.0 + 3.0 * q) * (1.0 - q).powi(3)
 }
 

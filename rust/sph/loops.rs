@@ -242,7 +242,13 @@ fn kernel_fd<K: Kernel>(pc: &PairConst, rsq: f64) -> f64 {
 /// check of the index here lets the compiler drop the bounds checks of the loops' other
 /// per-atom arrays when they are cut to the same length.
 #[inline(always)]
-fn neighbour<'r>(xi: [f64; 3], row: &'r [PairConst], x: &[[f64; 3]], typ: &[i32], jraw: i32) -> (usize, [f64; 3], f64, &'r PairConst) {
+fn neighbour<'r>(
+    xi: [f64; 3],
+    row: &'r [PairConst],
+    x: &[[f64; 3]],
+    typ: &[i32],
+    jraw: i32,
+) -> (usize, [f64; 3], f64, &'r PairConst) {
     let nall = x.len();
     let j = (jraw & NEIGHMASK) as usize;
     assert!(j < nall, "neighbour index {j} beyond the {nall} atoms");

@@ -1,9 +1,7 @@
 //! The SPH pair styles: their coefficients (`pair_style`/`pair_coeff` arguments, checked),
 //! and one `compute` that picks the monomorphized loop for the scene.
 
-use super::eos::{
-    ideal_gas_state, lennard_jones_state, nasg_pressure, nasg_temperature, tait_b, tait_p_over_rho2, NasgParams,
-};
+use super::eos::{ideal_gas_state, lennard_jones_state, nasg_pressure, nasg_temperature, tait_b, tait_p_over_rho2, NasgParams};
 use super::kernel::{KernelKind, Lucy, Wendland, D2, D3};
 use super::loops::{self, AllPairsAtomViscosity, Inviscid, SomePairsAtomViscosity, TypePairViscosity, TypePairs};
 use super::timestep::{self, Limit};
@@ -72,10 +70,7 @@ impl PairKind {
 
     /// Styles whose viscous term the `viscosity` command can make per-atom.
     pub fn has_viscous_term(self) -> bool {
-        matches!(
-            self,
-            PairKind::TaitWater | PairKind::TaitWaterMorris | PairKind::IdealGas | PairKind::Lj | PairKind::NasgLiquid
-        )
+        matches!(self, PairKind::TaitWater | PairKind::TaitWaterMorris | PairKind::IdealGas | PairKind::Lj | PairKind::NasgLiquid)
     }
 
     fn has_per_type_eos(self) -> bool {
@@ -276,10 +271,7 @@ impl SphPair {
         };
         // I ranges above J set nothing: say so before anything is changed
         if !(ilo..=ihi).any(|i| jlo.max(i) <= jhi) {
-            return Err(a.error(format!(
-                "pair_coeff {} {} sets no type pair (I must not exceed J)",
-                words[0], words[1]
-            )));
+            return Err(a.error(format!("pair_coeff {} {} sets no type pair (I must not exceed J)", words[0], words[1])));
         }
         for i in ilo..=ihi {
             if let Some((rho0, c0)) = tait {
@@ -365,10 +357,7 @@ impl SphPair {
     pub fn init_one(&self, i: usize, j: usize) -> Result<f64> {
         let (a, b) = if i <= j { (i, j) } else { (j, i) };
         if self.n == 0 || b > self.n || !self.set[self.idx(a, b)] {
-            return Err(UserError(format!(
-                "{}: pair coefficients for types {a} {b} are not set",
-                self.kind.label()
-            )));
+            return Err(UserError(format!("{}: pair coefficients for types {a} {b} are not set", self.kind.label())));
         }
         Ok(self.cut[self.idx(a, b)])
     }
@@ -490,7 +479,11 @@ impl SphPair {
             p.tag.get(k).copied().unwrap_or(-1),
             p.rho.get(k).copied().unwrap_or(f64::NAN),
             p.esph.get(k).copied().unwrap_or(f64::NAN),
-            if self.kind == PairKind::Lj { format!(", cv = {:?}", p.cv.get(k).copied().unwrap_or(f64::NAN)) } else { String::new() },
+            if self.kind == PairKind::Lj {
+                format!(", cv = {:?}", p.cv.get(k).copied().unwrap_or(f64::NAN))
+            } else {
+                String::new()
+            },
             s[0],
             s[1]
         ))
@@ -595,7 +588,10 @@ impl SphPair {
                 Ok(_) => {}
             }
         }
-        Err(UserError(format!("{}: lammps-dmp internal error: an atom's viscosity failed a check no atom fails", self.kind.label())))
+        Err(UserError(format!(
+            "{}: lammps-dmp internal error: an atom's viscosity failed a check no atom fails",
+            self.kind.label()
+        )))
     }
 
     /// Per type, over this rank's owned atoms of the types the style acts on: [the largest
@@ -654,19 +650,32 @@ impl SphPair {
                 let pair = if i == j { format!("type {i}") } else { format!("types {i} and {j}") };
                 if force && c > 0.0 {
                     let at = format!("{pair}: h = {}, c = {}", timestep::g6(h), timestep::g6(c));
-                    timestep::tighter(&mut acoustic, Limit { kind: "acoustic", formula: format!("{} h/c", timestep::ACOUSTIC), dt: timestep::ACOUSTIC * h / c, at });
+                    timestep::tighter(
+                        &mut acoustic,
+                        Limit {
+                            kind: "acoustic",
+                            formula: format!("{} h/c", timestep::ACOUSTIC),
+                            dt: timestep::ACOUSTIC * h / c,
+                            at,
+                        },
+                    );
                 }
                 let (kind, nu, what) = match self.kind {
                     PairKind::RhoSum => continue,
                     PairKind::HeatConduction => ("heat diffusion", param, "pair_coeff D"),
-                    _ if self.law_pair.get(k).copied().unwrap_or(false) => ("viscous", si[2].max(sj[2]), "mu/rho of the viscosity law"),
+                    _ if self.law_pair.get(k).copied().unwrap_or(false) => {
+                        ("viscous", si[2].max(sj[2]), "mu/rho of the viscosity law")
+                    }
                     PairKind::TaitWaterMorris => ("viscous", param / rho_min, "mu/rho"),
                     _ => ("viscous", param * c * h / 8.0, "alpha c h/8"),
                 };
                 if nu > 0.0 && nu.is_finite() {
                     let (coef, sym) = if kind == "viscous" { (timestep::VISCOUS, "nu") } else { (cd, "D") };
                     let at = format!("{pair}: h = {}, {sym} = {what} = {}", timestep::g6(h), timestep::g6(nu));
-                    timestep::tighter(&mut diffusion, Limit { kind, formula: format!("{coef} h^2/{sym}"), dt: coef * h * h / nu, at });
+                    timestep::tighter(
+                        &mut diffusion,
+                        Limit { kind, formula: format!("{coef} h^2/{sym}"), dt: coef * h * h / nu, at },
+                    );
                 }
             }
         }
@@ -791,8 +800,12 @@ impl SphPair {
             };
         }
         match (self.kind, per_atom, every) {
-            (PairKind::TaitWater | PairKind::IdealGas | PairKind::NasgLiquid, false, _) if inviscid => run!(monaghan, &Inviscid, false),
-            (PairKind::TaitWater | PairKind::IdealGas | PairKind::NasgLiquid, false, _) => run!(monaghan, &TypePairViscosity, false),
+            (PairKind::TaitWater | PairKind::IdealGas | PairKind::NasgLiquid, false, _) if inviscid => {
+                run!(monaghan, &Inviscid, false)
+            }
+            (PairKind::TaitWater | PairKind::IdealGas | PairKind::NasgLiquid, false, _) => {
+                run!(monaghan, &TypePairViscosity, false)
+            }
             (PairKind::TaitWater | PairKind::IdealGas | PairKind::NasgLiquid, true, false) => run!(monaghan, &some_visc, false),
             (PairKind::TaitWater | PairKind::IdealGas | PairKind::NasgLiquid, true, true) => run!(monaghan, &all_visc, false),
             (PairKind::Lj, false, _) if inviscid => run!(monaghan, &Inviscid, true),

@@ -69,10 +69,7 @@ impl ViscosityModel {
         let name = words[0];
         let Some(k) = MODELS.iter().position(|(n, alias, _)| *n == name || *alias == name) else {
             let names: Vec<String> = MODELS.iter().map(|(n, alias, _)| format!("{n} ({alias})")).collect();
-            return Err(a.error(format!(
-                "unknown model '{name}': expected one of {}, or none",
-                names.join(", ")
-            )));
+            return Err(a.error(format!("unknown model '{name}': expected one of {}, or none", names.join(", "))));
         };
         let (full, _, params) = MODELS[k];
         if words.len() - 1 != params.len() {

@@ -212,8 +212,14 @@ fn tallies_do_not_change_forces() {
     let plain = forces(&s, &ring.x, &ring.v, &ring.bonds);
     let (mut e, mut g, mut ea, mut va) = (0.0, [0.0; 6], vec![0.0; n], vec![[0.0; 6]; n]);
     let mut f = vec![[0.0; 3]; n];
-    let mut t =
-        EvTally { nlocal: n, newton: true, energy: Some(&mut e), virial: Some(&mut g), eatom: Some(&mut ea), vatom: Some(&mut va) };
+    let mut t = EvTally {
+        nlocal: n,
+        newton: true,
+        energy: Some(&mut e),
+        virial: Some(&mut g),
+        eatom: Some(&mut ea),
+        vatom: Some(&mut va),
+    };
     s.compute(&BondAtoms { nlocal: n, x: &ring.x, v: &ring.v, tag: &[] }, &mut f, &ring.bonds, true, &mut t).unwrap();
     assert_eq!(f, plain);
     assert_relative_eq!(ea.iter().sum::<f64>(), e, max_relative = 1e-14);
@@ -249,11 +255,26 @@ fn single_returns_what_compute_applies() {
 #[test]
 fn bond_coeff_errors_name_the_style_and_the_argument() {
     assert_eq!(coeff_err(2, &["1", "100", "1.0"]), "bond_style kv: bond_coeff expects 4 arguments (N K r0 b), got 3");
-    assert_eq!(coeff_err(2, &["1", "x", "1.0", "0.5"]), "bond_style kv: bond_coeff argument 2 (K) must be a number >= 0, got 'x'");
-    assert_eq!(coeff_err(2, &["1", "-1", "1.0", "0.5"]), "bond_style kv: bond_coeff argument 2 (K) must be a number >= 0, got '-1'");
-    assert_eq!(coeff_err(2, &["1", "1", "1.0q", "0.5"]), "bond_style kv: bond_coeff argument 3 (r0) must be a number >= 0, got '1.0q'");
-    assert_eq!(coeff_err(2, &["1", "1", "1.0", "-0.5"]), "bond_style kv: bond_coeff argument 4 (b) must be a number >= 0, got '-0.5'");
-    assert_eq!(coeff_err(2, &["1", "1", "1.0", "nan"]), "bond_style kv: bond_coeff argument 4 (b) must be a number >= 0, got 'nan'");
+    assert_eq!(
+        coeff_err(2, &["1", "x", "1.0", "0.5"]),
+        "bond_style kv: bond_coeff argument 2 (K) must be a number >= 0, got 'x'"
+    );
+    assert_eq!(
+        coeff_err(2, &["1", "-1", "1.0", "0.5"]),
+        "bond_style kv: bond_coeff argument 2 (K) must be a number >= 0, got '-1'"
+    );
+    assert_eq!(
+        coeff_err(2, &["1", "1", "1.0q", "0.5"]),
+        "bond_style kv: bond_coeff argument 3 (r0) must be a number >= 0, got '1.0q'"
+    );
+    assert_eq!(
+        coeff_err(2, &["1", "1", "1.0", "-0.5"]),
+        "bond_style kv: bond_coeff argument 4 (b) must be a number >= 0, got '-0.5'"
+    );
+    assert_eq!(
+        coeff_err(2, &["1", "1", "1.0", "nan"]),
+        "bond_style kv: bond_coeff argument 4 (b) must be a number >= 0, got 'nan'"
+    );
     assert_eq!(
         coeff_err(2, &["3", "1", "1.0", "0.5"]),
         "bond_style kv: bond_coeff argument 1 (N) must be a bond type or type range within 1-2, got '3'"

@@ -68,7 +68,23 @@ mod tests {
     fn liquid_and_gas_laws_by_hand() {
         // liquid types 1-2: T = 293.15 + (E - 10)/0.5; gas type 3: T = M (g - 1) (E/m)/R
         let s = style(
-            &["liquid", "1*2", "0.6", "293.15", "10.0", "0.5", "gas", "3", "0.025", "gamma", "1.3", "molar_mass", "2.0", "R", "8.0"],
+            &[
+                "liquid",
+                "1*2",
+                "0.6",
+                "293.15",
+                "10.0",
+                "0.5",
+                "gas",
+                "3",
+                "0.025",
+                "gamma",
+                "1.3",
+                "molar_mass",
+                "2.0",
+                "R",
+                "8.0",
+            ],
             4,
         );
         let mass = [0.0, 2.0, 3.0, 0.25, 1.0];

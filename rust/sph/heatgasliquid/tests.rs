@@ -249,7 +249,10 @@ fn time_step_estimate() {
     let e3 = p.dt_estimate(&rho, &mass, true).unwrap();
     assert_relative_eq!(e3.dt, 0.9 * e.dt, max_relative = 1e-15);
     assert!(p.dt_warning(&rho, &mass, 0.95 * e.dt, true).unwrap().contains("dt < 0.09 rho c h^2/kappa"));
-    assert_eq!((g6(0.0104167), g6(123456.7), g6(1.5e-7), g6(2.0)), ("0.0104167".into(), "123457".into(), "1.5e-7".into(), "2".into()));
+    assert_eq!(
+        (g6(0.0104167), g6(123456.7), g6(1.5e-7), g6(2.0)),
+        ("0.0104167".into(), "123457".into(), "1.5e-7".into(), "2".into())
+    );
     // no atoms: no estimate
     assert!(p.dt_estimate(&[f64::INFINITY; 3], &mass, false).is_none());
 
@@ -282,13 +285,15 @@ fn settings_errors_name_the_argument() {
         err(&TWO_PHASES[..8], 2),
         "pair_style sph/heatgasliquid: pair_style 'gas' (argument 7) needs 2 values (Gtypes kappa_g), got 1"
     );
-    assert!(err(&TWO_PHASES[..5], 2).contains("pair_style 'liquid' (argument 1) needs 5 values (Ltypes kappa_l T_l0 E_l0 Cp_l), got 4"));
+    assert!(err(&TWO_PHASES[..5], 2)
+        .contains("pair_style 'liquid' (argument 1) needs 5 values (Ltypes kappa_l T_l0 E_l0 Cp_l), got 4"));
     assert_eq!(
         err(&[], 2),
         "pair_style sph/heatgasliquid: pair_style needs a liquid or a gas phase, or both ([liquid Ltypes kappa_l T_l0 \
          E_l0 Cp_l] [gas Gtypes kappa_g] [gamma g] [molar_mass M] [R R] [mean arithmetic|harmonic], with at least one phase)"
     );
-    assert!(err(&s(&[(6, "vapour")]), 2).contains("argument 7 must be liquid, gas or a keyword (gamma, molar_mass, R or mean), got 'vapour'"));
+    assert!(err(&s(&[(6, "vapour")]), 2)
+        .contains("argument 7 must be liquid, gas or a keyword (gamma, molar_mass, R or mean), got 'vapour'"));
     // a phase or keyword given twice is refused, not the last one taken
     assert_eq!(
         err(&with(&["gamma", "1.3", "gamma", "1.5"]), 2),
@@ -321,8 +326,7 @@ fn settings_errors_name_the_argument() {
     assert!(err(&with(&["mean", "arithmetic", "molar_mass", "0"]), 2)
         .contains("argument 13 (molar_mass) must be a number > 0, got '0'"));
     assert!(err(&with(&["R", "-8314"]), 2).contains("argument 11 (R) must be a number > 0, got '-8314'"));
-    assert!(err(&with(&["mean", "geometric"]), 2)
-        .contains("argument 11 (mean) must be arithmetic or harmonic, got 'geometric'"));
+    assert!(err(&with(&["mean", "geometric"]), 2).contains("argument 11 (mean) must be arithmetic or harmonic, got 'geometric'"));
     assert!(err(&with(&["mean"]), 2).contains("pair_style keyword 'mean' (argument 10) needs a value"));
     assert!(err(&with(&["gamma", "1.3", "cv", "1"]), 2)
         .contains("argument 12 must be liquid, gas or a keyword (gamma, molar_mass, R or mean), got 'cv'"));

@@ -22,7 +22,8 @@ struct Cloud {
 impl Cloud {
     fn random(n: usize, three_d: bool, seed: u64, ntypes: i32) -> Cloud {
         let mut r = Lcg(seed);
-        let mut c = Cloud { x: vec![], v: vec![], rho: vec![], esph: vec![], cv: vec![], typ: vec![], tag: vec![], mass: vec![0.0] };
+        let mut c =
+            Cloud { x: vec![], v: vec![], rho: vec![], esph: vec![], cv: vec![], typ: vec![], tag: vec![], mass: vec![0.0] };
         for t in 1..=ntypes {
             c.mass.push(0.8 + 0.3 * t as f64);
         }
@@ -58,7 +59,6 @@ impl Cloud {
     fn half_list(&self) -> OwnedList {
         half_list(self.x.len())
     }
-
 }
 
 struct Out {
@@ -192,7 +192,14 @@ fn assert_conserves(o: &Out, c: &Cloud, what: &str) {
 #[test]
 fn force_styles_conserve_momentum_and_energy() {
     let cases: Vec<(PairKind, Vec<Vec<&str>>)> = vec![
-        (PairKind::TaitWater, vec![vec!["1", "1", "1.0", "3.0", "0.5", "0.4"], vec!["1", "2", "1.1", "2.0", "0.3", "0.35"], vec!["2", "2", "1.1", "2.0", "0.2", "0.3"]]),
+        (
+            PairKind::TaitWater,
+            vec![
+                vec!["1", "1", "1.0", "3.0", "0.5", "0.4"],
+                vec!["1", "2", "1.1", "2.0", "0.3", "0.35"],
+                vec!["2", "2", "1.1", "2.0", "0.2", "0.3"],
+            ],
+        ),
         (PairKind::TaitWaterMorris, vec![vec!["*", "*", "1.0", "3.0", "0.05", "0.4"]]),
         (PairKind::IdealGas, vec![vec!["*", "*", "0.7", "0.4"]]),
         (PairKind::Lj, vec![vec!["*", "*", "0.7", "0.4"]]),
@@ -284,7 +291,11 @@ fn rho_sum_over_a_half_list_is_the_direct_sum() {
         let w = (1.0 - rsq / (h * h)).powi(4);
         // upstream's normalisations, 3465/(512 π h³) and 5/(π h²)
         let pi = std::f64::consts::PI;
-        if three_d { 3465.0 / (512.0 * pi) * w / h.powi(3) } else { 5.0 / pi * w / (h * h) }
+        if three_d {
+            3465.0 / (512.0 * pi) * w / h.powi(3)
+        } else {
+            5.0 / pi * w / (h * h)
+        }
     };
     for three_d in [false, true] {
         for keep_some in [false, true] {
@@ -311,7 +322,8 @@ fn rho_sum_over_a_half_list_is_the_direct_sum() {
                 assert!(p.rho_sum(&c.x, &c.typ, &c.mass, &mut rho, &list, &cutsq, three_d, (nlocal, newton), 2, keep).unwrap());
                 let mut beyond = 0;
                 for i in 0..n {
-                    let mut want = if i < nlocal { c.mass[c.typ[i] as usize] * quartic(0.0, h(c.typ[i], c.typ[i]), three_d) } else { 0.0 };
+                    let mut want =
+                        if i < nlocal { c.mass[c.typ[i] as usize] * quartic(0.0, h(c.typ[i], c.typ[i]), three_d) } else { 0.0 };
                     for j in 0..n {
                         // owned atoms see everyone, ghosts only the owned atoms
                         if j == i || (i >= nlocal && j >= nlocal) {
@@ -434,12 +446,7 @@ fn kernel_keyword() {
 
 #[test]
 fn tables_are_mirrored_at_init() {
-    let p = style(
-        PairKind::IdealGas,
-        2,
-        &[&["1", "1", "0.1", "0.5"], &["1", "2", "0.2", "0.6"], &["2", "2", "0.3", "0.7"]],
-        &[],
-    );
+    let p = style(PairKind::IdealGas, 2, &[&["1", "1", "0.1", "0.5"], &["1", "2", "0.2", "0.6"], &["2", "2", "0.3", "0.7"]], &[]);
     assert_eq!(p.init_one(2, 1).unwrap(), 0.6);
     let cutsq = p.cutsq_of_set_pairs();
     let mass = [0.0, 1.0, 3.0];
@@ -617,7 +624,13 @@ fn nasgliquid_coefficient_errors_name_the_argument() {
     w[1] = "*";
     p.coeff(2, &w, &mut flags).unwrap();
     let e = p.init(None).unwrap_err();
-    assert!(e.0.contains("type 2 has no NASG coefficients c0 Cp Cv gamma Pinf b q qprime (give a pair_coeff whose I range includes 2)"), "{}", e.0);
+    assert!(
+        e.0.contains(
+            "type 2 has no NASG coefficients c0 Cp Cv gamma Pinf b q qprime (give a pair_coeff whose I range includes 2)"
+        ),
+        "{}",
+        e.0
+    );
 }
 
 // ---------------------------------------------------------------------------------------
@@ -725,7 +738,10 @@ fn an_atom_outside_its_law_is_named_with_its_temperature() {
     let (mut f, mut d, mut e) = (vec![[0.0; 3]; n], vec![0.0; n], vec![0.0; n]);
     let mut rates = Rates { f: &mut f, drho: &mut d, desph: &mut e };
     let cutsq = p.cutsq_of_set_pairs();
-    let err = p.compute(&c.particles(), &mut rates, &c.half_list(), &cutsq, false, true, VirialRequest::default()).unwrap_err().to_string();
+    let err = p
+        .compute(&c.particles(), &mut rates, &c.half_list(), &cutsq, false, true, VirialRequest::default())
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("atom 5") && err.contains("T = esph/cv = -") && err.contains("Arrhenius"), "{err}");
     // a ghost (beyond nlocal) is its owner's to report
     let mut parts = c.particles();
@@ -761,9 +777,36 @@ fn inviscid_loops_equal_the_viscous_loops_at_zero_viscosity() {
             macro_rules! general {
                 ($k:ty) => {
                     match kind {
-                        PairKind::TaitWaterMorris => loops::morris::<$k, _, _, _>(&tab, &TypePairViscosity, &p.state, &parts, &mut r, &list, true, &mut NoTally),
-                        PairKind::Lj => loops::monaghan::<$k, _, _, _, true>(&tab, &TypePairViscosity, &p.state, &parts, &mut r, &list, true, &mut NoTally),
-                        _ => loops::monaghan::<$k, _, _, _, false>(&tab, &TypePairViscosity, &p.state, &parts, &mut r, &list, true, &mut NoTally),
+                        PairKind::TaitWaterMorris => loops::morris::<$k, _, _, _>(
+                            &tab,
+                            &TypePairViscosity,
+                            &p.state,
+                            &parts,
+                            &mut r,
+                            &list,
+                            true,
+                            &mut NoTally,
+                        ),
+                        PairKind::Lj => loops::monaghan::<$k, _, _, _, true>(
+                            &tab,
+                            &TypePairViscosity,
+                            &p.state,
+                            &parts,
+                            &mut r,
+                            &list,
+                            true,
+                            &mut NoTally,
+                        ),
+                        _ => loops::monaghan::<$k, _, _, _, false>(
+                            &tab,
+                            &TypePairViscosity,
+                            &p.state,
+                            &parts,
+                            &mut r,
+                            &list,
+                            true,
+                            &mut NoTally,
+                        ),
                     }
                 };
             }

@@ -72,7 +72,13 @@ fn bad_commands_say_what_was_expected() {
     let err = |l: &str, n: usize| rules(&[l], n).unwrap_err().to_string();
     let e = err("Andrad 1 2 3 4", 2);
     assert!(e.starts_with("viscosity: unknown model 'Andrad'"), "{e}");
-    for m in ["FourParameterExp (andrade)", "Arrhenius (arrhenius)", "SutherlandViscosityLaw (sutherland)", "PowerLawGas (powerlaw)", "Constant (constant)"] {
+    for m in [
+        "FourParameterExp (andrade)",
+        "Arrhenius (arrhenius)",
+        "SutherlandViscosityLaw (sutherland)",
+        "PowerLawGas (powerlaw)",
+        "Constant (constant)",
+    ] {
         assert!(e.contains(m), "{e}");
     }
     let e = err("Arrhenius 1", 2);

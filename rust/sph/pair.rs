@@ -10,6 +10,8 @@ use super::{NeighborList, Particles, Rates};
 use crate::args::{Args, Bound, Result, UserError};
 use crate::tally::{NoTally, VirialTally};
 
+/// The SPH pair styles of the Rust core; crosses the C ABI (`dmp_pair_new`) as a C enum.
+#[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PairKind {
     TaitWater,

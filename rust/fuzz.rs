@@ -14,9 +14,12 @@ use proptest::test_runner::{Config, TestRunner};
 
 use crate::args::{parse_integer, parse_real, parse_type_range, Args, Bound};
 use crate::bond::kv::{kelvin_voigt_force, spring_energy, KelvinVoigt, KvCoeff};
-use crate::sph::eos::*;
 use crate::sph::heatgasliquid::{gas_temperature, liquid_temperature, HeatGasLiquid, MeanKind};
+use crate::sph::idealgas::*;
+use crate::sph::lj::*;
+use crate::sph::nasgliquid::*;
 use crate::sph::pair::{PairKind, SphPair};
+use crate::sph::taitwater::*;
 use crate::sph::viscosity::{atom_viscosity, ViscosityModel, ViscosityRules};
 
 /// Cases per property: `DMP_FUZZ_CASES`, default 2000.

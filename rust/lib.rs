@@ -4,8 +4,7 @@
 //! The physics lives in safe Rust modules that know nothing about LAMMPS' memory layout:
 //! [`sph`] (kernels, equations of state — Tait, ideal gas, Lennard-Jones, Noble–Abel stiffened
 //! gas — the pair loops, and the liquid–gas heat exchange of `sph/heatgasliquid`), [`bond`]
-//! (the Kelvin–Voigt bond `kv`), [`integrate`] (the `fix sph` integrators), [`tally`] (virial
-//! bookkeeping of the pair styles), [`args`] (argument parsing with LAMMPS-style error messages).
+//! (the Kelvin–Voigt bond `kv`), [`integrate`] (the `fix sph` integrators), [`args`] (argument parsing with LAMMPS-style error messages).
 //! [`ffi`] is the one thin module that holds every `extern "C"` entry and all `unsafe`:
 //! it turns LAMMPS' raw arrays into slices and results into status codes.
 
@@ -13,7 +12,6 @@ pub mod args;
 pub mod bond;
 pub mod integrate;
 pub mod sph;
-pub mod tally;
 pub mod vec3;
 
 #[cfg(test)]

@@ -7,9 +7,9 @@
 //! The floating-point operations follow upstream's order so that results agree bit for bit.
 
 use super::kernel::{wendland_w0, wendland_w_sq, Dim, Kernel};
+use super::lj::lennard_jones_lrc;
+use super::tally::Tally;
 use super::{NeighborList, Particles, Rates, NEIGHMASK};
-use crate::sph::eos::lennard_jones_lrc;
-use crate::tally::Tally;
 use crate::vec3::{dot, sub};
 
 /// Type-pair tables, row-major over (ntypes + 1)², mirrored: `at(i, j) == at(j, i)`.

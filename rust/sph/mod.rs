@@ -1,14 +1,31 @@
-//! Smoothed particle hydrodynamics: kernels, equations of state, and the pair loops of the
-//! SPH pair styles (`sph/taitwater`, `sph/taitwater/morris`, `sph/idealgas`, `sph/lj`,
-//! `sph/rhosum`, `sph/heatconduction`, `sph/nasgliquid`), with their coefficients.
+//! Smoothed particle hydrodynamics: one file per pair style, and what they share.
+//!
+//! * the styles: [`taitwater`], [`taitwater_morris`], [`idealgas`], [`lj`], [`nasgliquid`] (an
+//!   equation of state each, over the shared force loops of [`force`]), [`heatconduction`],
+//!   [`rhosum`], and the liquid–gas heat exchange [`heatgasliquid`];
+//! * what they share: [`eos`] (the equation-of-state trait), [`pair`] (the registry of styles,
+//!   coefficient tables, checks, the kernel/dimension/tally dispatch), [`kernel`] (smoothing
+//!   kernels), [`loops`] (the pair loops), [`tally`] (virial bookkeeping), [`timestep`]
+//!   (time-step limits), [`viscosity`] (the per-atom viscosity laws of the `viscosity` command).
 
 pub mod eos;
+pub mod force;
+pub mod heatconduction;
 pub mod heatgasliquid;
+pub mod idealgas;
 pub mod kernel;
+pub mod lj;
 pub mod loops;
+pub mod nasgliquid;
 pub mod pair;
+pub mod rhosum;
+pub mod taitwater;
+pub mod taitwater_morris;
+pub mod tally;
 pub mod timestep;
 pub mod viscosity;
+
+pub use kernel::{Dim, Kernel};
 
 /// LAMMPS keeps special-bond flags in the top two bits of a neighbour index.
 pub const NEIGHMASK: i32 = 0x3FFF_FFFF;

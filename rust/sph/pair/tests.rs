@@ -5,6 +5,7 @@ use super::*;
 use crate::sph::OwnedList;
 use approx::assert_relative_eq;
 
+use crate::sph::lj::lennard_jones_state;
 use crate::testing::{half_list, lucy_f, Lcg};
 use crate::vec3::{dot, sub};
 
@@ -450,14 +451,15 @@ fn tables_are_mirrored_at_init() {
     assert_eq!(p.init_one(2, 1).unwrap(), 0.6);
     let cutsq = p.cutsq_of_set_pairs();
     let mass = [0.0, 1.0, 3.0];
-    let t = p.tables(&cutsq, &mass).unwrap();
+    let base = each_style!(&p.0, s => s.base());
+    let t = base.tables(&cutsq, &mass, &[], false).unwrap();
     let pc = t.pairs[2 * 3 + 1];
     assert_eq!(pc.param, 0.2);
     assert_eq!(pc.cutsq, 0.36);
     assert_eq!((pc.h, pc.ih, pc.jmass, pc.mimj), (0.6, 1.0 / 0.6, 1.0, 3.0));
     assert_eq!(pc.mred2, 2.0 * 3.0 * 1.0 / 4.0);
-    assert!(p.tables(&cutsq[1..], &mass).is_err());
-    assert!(p.tables(&cutsq, &mass[1..]).is_err());
+    assert!(base.tables(&cutsq[1..], &mass, &[], false).is_err());
+    assert!(base.tables(&cutsq, &mass[1..], &[], false).is_err());
 }
 
 // ---------------------------------------------------------------------------------------
@@ -505,8 +507,9 @@ fn nasgliquid_two_types_conserve_momentum_and_energy() {
         let mut c = Cloud::random(60, three_d, 13, 2);
         c.esph.iter_mut().for_each(|e| *e *= 250.0);
         let mut p = style(PairKind::NasgLiquid, 2, &[&t12, &t2], &[]);
-        assert_eq!(p.nasg[1].gamma, 1.19);
-        assert_eq!(p.nasg[2].gamma, 1.4);
+        let Style::NasgLiquid(s) = &p.0 else { unreachable!() };
+        assert_eq!(s.coeffs()[1].n.gamma, 1.19);
+        assert_eq!(s.coeffs()[2].n.gamma, 1.4);
         let o = eval(&mut p, &c, &c.half_list(), three_d);
         assert_conserves(&o, &c, &format!("nasgliquid 3d={three_d}"));
     }
@@ -769,52 +772,18 @@ fn inviscid_loops_equal_the_viscous_loops_at_zero_viscosity() {
             let list = c.half_list();
             let got = eval(&mut p, &c, &list, three_d);
             let parts = c.particles();
-            p.fill_state(&parts).unwrap();
-            let tab = p.tables(&p.cutsq_of_set_pairs(), &c.mass).unwrap();
             let n = c.x.len();
             let mut want = Out { f: vec![[0.0; 3]; n], drho: vec![0.0; n], desph: vec![0.0; n] };
             let mut r = Rates { f: &mut want.f, drho: &mut want.drho, desph: &mut want.desph };
-            macro_rules! general {
-                ($k:ty) => {
-                    match kind {
-                        PairKind::TaitWaterMorris => loops::morris::<$k, _, _, _>(
-                            &tab,
-                            &TypePairViscosity,
-                            &p.state,
-                            &parts,
-                            &mut r,
-                            &list,
-                            true,
-                            &mut NoTally,
-                        ),
-                        PairKind::Lj => loops::monaghan::<$k, _, _, _, true>(
-                            &tab,
-                            &TypePairViscosity,
-                            &p.state,
-                            &parts,
-                            &mut r,
-                            &list,
-                            true,
-                            &mut NoTally,
-                        ),
-                        _ => loops::monaghan::<$k, _, _, _, false>(
-                            &tab,
-                            &TypePairViscosity,
-                            &p.state,
-                            &parts,
-                            &mut r,
-                            &list,
-                            true,
-                            &mut NoTally,
-                        ),
-                    }
-                };
+            let cutsq = p.cutsq_of_set_pairs();
+            match &mut p.0 {
+                Style::TaitWater(s) => s.compute_viscous(&parts, &mut r, &list, &cutsq, three_d),
+                Style::TaitWaterMorris(s) => s.compute_viscous(&parts, &mut r, &list, &cutsq, three_d),
+                Style::IdealGas(s) => s.compute_viscous(&parts, &mut r, &list, &cutsq, three_d),
+                Style::Lj(s) => s.compute_viscous(&parts, &mut r, &list, &cutsq, three_d),
+                _ => unreachable!(),
             }
-            if three_d {
-                general!(Lucy<D3>)
-            } else {
-                general!(Lucy<D2>)
-            }
+            .unwrap();
             assert!(got.f.iter().any(|f| f[0] != 0.0), "{kind:?}: no force");
             assert_eq!(got.f, want.f, "{kind:?} forces (3D {three_d})");
             assert_eq!(got.drho, want.drho, "{kind:?} drho");

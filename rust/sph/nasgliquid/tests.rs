@@ -6,6 +6,7 @@
 //! arithmetic outside this crate.
 
 use super::*;
+use crate::sph::idealgas::ideal_gas_state;
 use approx::assert_relative_eq;
 
 /// Liquid water, ECOGEN's NASG set (physics.md).

@@ -1,0 +1,78 @@
+//! `pair_style sph/heatconduction`: heat conduction between SPH particles (Cleary & Monaghan
+//! 1999), dE_i/dt = Σ_j 2 m_i m_j/(m_i + m_j) (ρ_i + ρ_j)/(ρ_i ρ_j) D (E_i − E_j) F_ij.
+//!
+//! `pair_coeff I J D h`, both per type pair.
+
+use super::kernel::{Dim, Kernel};
+use super::loops::{self, TypePairs};
+use super::pair::{with_kernel, Base, KernelLoop, PairStyle, VirialRequest};
+use super::tally::Tally;
+use super::timestep::Limit;
+use super::viscosity::ViscosityRules;
+use super::{NeighborList, Particles, Rates};
+use crate::args::{Bound, Result};
+
+/// `sph/heatconduction`.
+pub struct HeatConduction {
+    base: Base,
+}
+
+impl PairStyle for HeatConduction {
+    fn new(label: String) -> Self {
+        HeatConduction { base: Base::new(label) }
+    }
+
+    fn base(&self) -> &Base {
+        &self.base
+    }
+
+    fn base_mut(&mut self) -> &mut Base {
+        &mut self.base
+    }
+
+    fn coeff(&mut self, ntypes: usize, words: &[&str], setflag: &mut [i32]) -> Result<()> {
+        let b = &mut self.base;
+        let parse = |a: &crate::args::Args| Ok((a.real(2, "D", Bound::NonNegative)?, None::<()>));
+        b.table.coeff(&b.label, &["I", "J", "D", "h"], 3, ntypes, words, setflag, parse)?;
+        Ok(())
+    }
+
+    fn init(&mut self, _viscosity: Option<&ViscosityRules>) -> Result<()> {
+        self.base.table.init(&self.base.label, None, false)
+    }
+
+    /// The heat-diffusion limit C h²/D (C = 0.1 in 2D, 0.09 in 3D).
+    fn dt_limits(&self, stats: &[[f64; 3]], three_d: bool) -> Vec<Limit> {
+        self.base.limits(stats, three_d, false, |sp| Some(("heat diffusion", sp.param, "pair_coeff D")))
+    }
+
+    fn compute<L: NeighborList>(
+        &mut self,
+        p: &Particles,
+        out: &mut Rates,
+        list: &L,
+        cutsq: &[f64],
+        three_d: bool,
+        newton: bool,
+        _virial: VirialRequest,
+    ) -> Result<()> {
+        self.base.check_owned(p)?;
+        let tab = &self.base.tables(cutsq, p.mass, &[], false)?;
+        with_kernel(three_d, self.base.kernel, None, HeatLoop { tab, p, desph: &mut *out.desph, list, newton });
+        Ok(())
+    }
+}
+
+struct HeatLoop<'a, 'b, L> {
+    tab: &'a TypePairs,
+    p: &'a Particles<'b>,
+    desph: &'a mut [f64],
+    list: &'a L,
+    newton: bool,
+}
+
+impl<L: NeighborList> KernelLoop for HeatLoop<'_, '_, L> {
+    fn run<K: Kernel, D: Dim, const WENDLAND: bool, T: Tally>(self, _tally: &mut T) {
+        loops::heat_conduction::<K, L>(self.tab, self.p, self.desph, self.list, self.newton)
+    }
+}

@@ -1,0 +1,83 @@
+//! `pair_style sph/taitwater`: a weakly compressible liquid with Tait's equation of state,
+//! P = B[(ρ/ρ₀)⁷ − 1], B = c₀² ρ₀/7, and Monaghan's artificial viscosity α.
+//!
+//! `pair_coeff I J rho0 c0 alpha h`: ρ₀ and c₀ belong to the types of the I range, α and h to
+//! the type pair. `sph/taitwater/morris` ([`super::taitwater_morris`]) shares this equation of
+//! state.
+
+use super::eos::{AtomState, EquationOfState};
+use super::force::{ForceStyle, Monaghan};
+use crate::args::{Args, Bound, Result};
+
+/// `sph/taitwater`.
+pub type TaitWater = ForceStyle<TaitEos, Monaghan>;
+
+/// Tait's equation of state for a weakly compressible liquid.
+pub struct TaitEos;
+
+/// Per-type Tait coefficients: reference density, sound speed and the stiffness B.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct TaitCoeffs {
+    pub rho0: f64,
+    pub c0: f64,
+    pub b: f64,
+}
+
+/// Tait's P/ρ² = B[(ρ/ρ₀)⁷ − 1]/ρ², the quantity the momentum equation uses.
+#[inline(always)]
+pub fn tait_p_over_rho2(rho: f64, rho0: f64, b: f64) -> f64 {
+    let s = rho / rho0;
+    let s3 = s * s * s;
+    b * (s3 * s3 * s - 1.0) / (rho * rho)
+}
+
+/// Tait's stiffness B = c₀² ρ₀ / 7 from the reference density and sound speed.
+pub fn tait_b(rho0: f64, c0: f64) -> f64 {
+    c0 * c0 * rho0 / 7.0
+}
+
+impl EquationOfState for TaitEos {
+    type Coeffs = TaitCoeffs;
+    const WORDS: &'static [&'static str] = &["I", "J", "rho0", "c0", "viscosity", "h"];
+    const PER_TYPE: Option<&'static str> = Some("rho0 and c0");
+
+    fn parse(a: &Args) -> Result<(f64, Option<TaitCoeffs>)> {
+        let rho0 = a.real(2, "rho0", Bound::Positive)?;
+        let c0 = a.real(3, "c0", Bound::NonNegative)?;
+        let visc = a.real(4, "viscosity", Bound::NonNegative)?;
+        let b = tait_b(rho0, c0);
+        if !b.is_finite() {
+            return Err(a.error(format!(
+                "pair_coeff rho0 = {rho0:?} and c0 = {c0:?} give a Tait stiffness B = c0^2 rho0/7 beyond double precision"
+            )));
+        }
+        Ok((visc, Some(TaitCoeffs { rho0, c0, b })))
+    }
+
+    #[inline(always)]
+    fn state(c: &TaitCoeffs, a: AtomState) -> [f64; 2] {
+        [tait_p_over_rho2(a.rho, c.rho0, c.b), c.c0]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn tait_is_zero_at_reference_density_and_stiffens() {
+        let b = tait_b(1000.0, 10.0);
+        assert_relative_eq!(b, 100.0 * 1000.0 / 7.0);
+        assert_eq!(tait_p_over_rho2(1000.0, 1000.0, b), 0.0);
+        let rho = 1010.0;
+        let p = b * ((rho / 1000.0f64).powi(7) - 1.0);
+        assert_relative_eq!(tait_p_over_rho2(rho, 1000.0, b), p / (rho * rho), max_relative = 1e-14);
+        // dP/dρ at ρ₀ is c₀²
+        let eps = 1e-4;
+        let dp = (tait_p_over_rho2(1000.0 + eps, 1000.0, b) * (1000.0f64 + eps).powi(2)
+            - tait_p_over_rho2(1000.0 - eps, 1000.0, b) * (1000.0f64 - eps).powi(2))
+            / (2.0 * eps);
+        assert_relative_eq!(dp, 100.0, max_relative = 1e-7);
+    }
+}

@@ -7,12 +7,15 @@
 //!
 //!   dE_i/dt = Σ_j (m_i m_j/(ρ_i ρ_j)) K_ij (T_i − T_j) F_ij,   dE_j/dt gets the opposite,
 //!
-//! (Cleary & Monaghan 1999) with F_ij the Lucy kernel's (1/r) dW/dr and K_ij = κ_i + κ_j (the
-//! paper) or 4κ_iκ_j/(κ_i + κ_j) (harmonic, for interfaces between unlike conductivities).
+//! (Cleary & Monaghan 1999) with F_ij the kernel's (1/r) dW/dr (Lucy's, or Wendland's with
+//! `kernel wendland`) and K_ij = κ_i + κ_j (the paper) or 4κ_iκ_j/(κ_i + κ_j) (harmonic, for
+//! interfaces between unlike conductivities).
 //! The style changes only desph; the sum of E is conserved to round-off.
 
-use super::kernel::{Dim, D2, D3};
-use super::loops::{near, Near, PairTables};
+use super::kernel::{Dim, Kernel, KernelKind};
+use super::loops::{kernel_fd, within_cutoff, TypePairs};
+use super::pair::{with_kernel, KernelLoop, TypeTable};
+use super::tally::Tally;
 use super::{NeighborList, Particles};
 use crate::args::{parse_type_range, Args, Bound, Result, UserError};
 
@@ -20,7 +23,7 @@ use crate::args::{parse_type_range, Args, Bound, Result, UserError};
 pub const STYLE: &str = "pair_style sph/heatgasliquid";
 
 const SYNTAX: &str = "[liquid Ltypes kappa_l T_l0 E_l0 Cp_l] [gas Gtypes kappa_g] [gamma g] [molar_mass M] [R R] \
-     [mean arithmetic|harmonic], with at least one phase";
+     [mean arithmetic|harmonic] [kernel lucy|wendland], with at least one phase";
 
 /// The paper's ideal gas: γ = 1.4, water's molar mass 18 kg/kmol, R = 8314.33 J/(kmol K).
 pub const DEFAULT_GAMMA: f64 = 1.4;
@@ -145,6 +148,8 @@ pub struct Settings {
     pub liquid: Option<Liquid>,
     pub gas: Option<Gas>,
     pub mean: MeanKind,
+    /// the smoothing kernel (`kernel lucy|wendland`)
+    pub kernel: KernelKind,
     pub ltypes: Option<TypeRange>,
     pub gtypes: Option<TypeRange>,
 }
@@ -158,40 +163,47 @@ impl Settings {
     }
 }
 
-/// Type-pair cutoffs (as the SPH loops use them) and per-type conductivities.
-#[derive(Clone, Copy)]
-pub struct Tables<'a> {
-    pub pairs: PairTables<'a>,
+/// The exchange over a half neighbour list, for the kernel `K` of [`with_kernel`]: `temp`
+/// holds every local and ghost atom's temperature, or the temperature less a common offset
+/// (only differences enter); `kappa` the per-type conductivities; the j atom gets the opposite
+/// increment when it is owned or newton is on.
+pub struct Exchange<'a, 'p, L> {
+    pub tab: &'a TypePairs,
     pub kappa: &'a [f64],
+    pub p: &'a Particles<'p>,
+    pub temp: &'a [f64],
+    pub desph: &'a mut [f64],
+    pub list: &'a L,
+    pub newton: bool,
+    pub mean: MeanKind,
 }
 
-/// The exchange over a half neighbour list: `temp` holds every local and ghost atom's
-/// temperature, or the temperature less a common offset (only differences enter); the j atom
-/// gets the opposite increment when it is owned or newton is on.
-pub fn exchange<D: Dim, M: Mean, L: NeighborList>(
-    tab: Tables,
-    p: &Particles,
-    temp: &[f64],
-    desph: &mut [f64],
-    list: &L,
-    newton: bool,
-) {
-    let nlocal = p.nlocal;
-    for ii in 0..list.len() {
-        let i = list.atom(ii);
-        let xi = p.x[i];
-        let itype = p.typ[i] as usize;
-        let imass = p.mass[itype];
-        let (rho_i, t_i, kappa_i) = (p.rho[i], temp[i], tab.kappa[itype]);
-        for &jraw in list.neighbors(i) {
-            let Some(Near { j, jtype, wfd, .. }) = near::<D>(&tab.pairs, p.x, p.typ, xi, itype, jraw) else {
-                continue;
-            };
-            let kij = M::conductance(kappa_i, tab.kappa[jtype]);
-            let de = (imass * p.mass[jtype]) / (rho_i * p.rho[j]) * kij * (t_i - temp[j]) * wfd;
-            desph[i] += de;
-            if newton || j < nlocal {
-                desph[j] -= de;
+impl<L: NeighborList> KernelLoop for Exchange<'_, '_, L> {
+    fn run<K: Kernel, D: Dim, const WENDLAND: bool, T: Tally>(self, _tally: &mut T) {
+        match self.mean {
+            MeanKind::Arithmetic => self.exchange::<K, Arithmetic>(),
+            MeanKind::Harmonic => self.exchange::<K, Harmonic>(),
+        }
+    }
+}
+
+impl<L: NeighborList> Exchange<'_, '_, L> {
+    fn exchange<K: Kernel, M: Mean>(self) {
+        let Exchange { tab, kappa, p, temp, desph, list, newton, .. } = self;
+        let nlocal = p.nlocal;
+        for ii in 0..list.len() {
+            let i = list.atom(ii);
+            let itype = p.typ[i] as usize;
+            let row = &tab.pairs[itype * tab.n1..(itype + 1) * tab.n1];
+            let (rho_i, t_i, kappa_i) = (p.rho[i], temp[i], kappa[itype]);
+            for (j, _, rsq, pc) in within_cutoff(p.x[i], row, p.x, p.typ, list.neighbors(i)) {
+                let wfd = kernel_fd::<K>(pc, rsq);
+                let kij = M::conductance(kappa_i, kappa[p.typ[j] as usize]);
+                let de = pc.mimj / (rho_i * p.rho[j]) * kij * (t_i - temp[j]) * wfd;
+                desph[i] += de;
+                if newton || j < nlocal {
+                    desph[j] -= de;
+                }
             }
         }
     }
@@ -216,15 +228,11 @@ pub struct DtEstimate {
 
 pub struct HeatGasLiquid {
     settings: Option<Settings>,
-    /// number of atom types; 0 until known (the first `pair_coeff`, or `pair_style` after the box)
-    n: usize,
+    /// the type-pair cutoffs; its number of types is 0 until known (the first `pair_coeff`)
+    table: TypeTable,
     /// per type, resolved from the type ranges
     phase: Vec<Option<Phase>>,
     kappa: Vec<f64>,
-    set: Vec<bool>,
-    cut: Vec<f64>,
-    /// types that appear in a set pair (after `init`)
-    active: Vec<bool>,
     /// per-atom temperatures less T_l0, refilled every compute: only differences enter the
     /// exchange, and so two liquid particles' differ by (E_i − E_j)/C_p,l as exactly as their
     /// energies do, whatever T_l0 is (T_l0 = 293 K and 1 mK between neighbours would otherwise
@@ -240,26 +248,13 @@ impl Default for HeatGasLiquid {
 
 impl HeatGasLiquid {
     pub fn new() -> Self {
-        HeatGasLiquid {
-            settings: None,
-            n: 0,
-            phase: Vec::new(),
-            kappa: Vec::new(),
-            set: Vec::new(),
-            cut: Vec::new(),
-            active: Vec::new(),
-            temp: Vec::new(),
-        }
-    }
-
-    fn idx(&self, i: usize, j: usize) -> usize {
-        i * (self.n + 1) + j
+        HeatGasLiquid { settings: None, table: TypeTable::default(), phase: Vec::new(), kappa: Vec::new(), temp: Vec::new() }
     }
 
     /// `pair_style sph/heatgasliquid args...`; `ntypes` is 0 when no box exists yet (the type
     /// ranges are then checked against the number of types at the first `pair_coeff`).
     pub fn settings(&mut self, words: &[&str], ntypes: usize) -> Result<()> {
-        let n = if self.n > 0 { self.n } else { ntypes };
+        let n = if self.table.n > 0 { self.table.n } else { ntypes };
         let s = parse_settings(words, n)?;
         if n > 0 {
             let (phase, kappa) = resolve_phases(&s, n)?;
@@ -273,19 +268,15 @@ impl HeatGasLiquid {
         Ok(())
     }
 
-    fn allocate(&mut self, ntypes: usize) -> Result<()> {
+    /// The phases and conductivities of the `ntypes` types, at the first `pair_coeff`.
+    fn resolve_phases(&mut self, ntypes: usize) -> Result<()> {
         let s = self
             .settings
             .as_ref()
             .ok_or_else(|| UserError(format!("{STYLE}: lammps-dmp internal error: pair_coeff before pair_style")))?;
         let (phase, kappa) = resolve_phases(s, ntypes)?;
-        let n2 = (ntypes + 1) * (ntypes + 1);
-        self.n = ntypes;
         self.phase = phase;
         self.kappa = kappa;
-        self.set = vec![false; n2];
-        self.cut = vec![0.0; n2];
-        self.active = vec![false; ntypes + 1];
         Ok(())
     }
 
@@ -299,37 +290,21 @@ impl HeatGasLiquid {
 
     /// `pair_coeff I J h`; marks the pairs it sets in `setflag` ((ntypes+1)², row-major).
     pub fn coeff(&mut self, ntypes: usize, words: &[&str], setflag: &mut [i32]) -> Result<()> {
-        let a = Args::new(STYLE, "pair_coeff", words);
-        a.expect_count(&["I", "J", "h"])?;
-        if self.n == 0 {
-            self.allocate(ntypes)?;
+        Args::new(STYLE, "pair_coeff", words).expect_count(&["I", "J", "h"])?;
+        if self.table.n == 0 {
+            self.resolve_phases(ntypes)?;
         }
-        let (ilo, ihi) = a.type_range(0, "I", self.n)?;
-        let (jlo, jhi) = a.type_range(1, "J", self.n)?;
-        let h = a.real(2, "h", Bound::Positive)?;
-        if !(ilo..=ihi).any(|i| jlo.max(i) <= jhi) {
-            return Err(a.error(format!("pair_coeff {} {} sets no type pair (I must not exceed J)", words[0], words[1])));
-        }
+        let line = self.table.parse_coeff(STYLE, &["I", "J", "h"], 2, ntypes, words, |_| Ok((0.0, None::<()>)))?;
         // every type of a pair this line sets must have a phase: say so before anything is changed
+        let ((ilo, ihi), (jlo, jhi)) = (line.i, line.j);
         for i in ilo..=ihi {
             for j in jlo.max(i)..=jhi {
-                for t in [i, j] {
-                    if self.phase[t].is_none() {
-                        return Err(self.neither_phase(t, &format!("pair_coeff {} {} includes", words[0], words[1])));
-                    }
+                if let Some(t) = [i, j].into_iter().find(|&t| self.phase[t].is_none()) {
+                    return Err(self.neither_phase(t, &format!("pair_coeff {} {} includes", words[0], words[1])));
                 }
             }
         }
-        for i in ilo..=ihi {
-            for j in jlo.max(i)..=jhi {
-                let k = self.idx(i, j);
-                self.cut[k] = h;
-                self.set[k] = true;
-                if let Some(s) = setflag.get_mut(k) {
-                    *s = 1;
-                }
-            }
-        }
+        self.table.apply(&line, setflag);
         Ok(())
     }
 
@@ -337,52 +312,29 @@ impl HeatGasLiquid {
     /// types this style acts on, and checks that each has a phase (`pair_style` may have been
     /// given again since the `pair_coeff`).
     pub fn init(&mut self) -> Result<()> {
-        if self.n == 0 {
+        if self.table.n == 0 {
             return Err(UserError(format!("{STYLE}: no pair_coeff given")));
         }
-        self.active.iter_mut().for_each(|a| *a = false);
-        for i in 1..=self.n {
-            for j in i..=self.n {
-                let k = self.idx(i, j);
-                if !self.set[k] {
-                    continue;
+        for (i, j, _) in self.table.set_pairs() {
+            for t in [i, j] {
+                if self.phase[t].is_none() {
+                    return Err(self.neither_phase(t, &format!("types {i} and {j} interact, but")));
                 }
-                for t in [i, j] {
-                    if self.phase[t].is_none() {
-                        return Err(self.neither_phase(t, &format!("types {i} and {j} interact, but")));
-                    }
-                }
-                self.active[i] = true;
-                self.active[j] = true;
-                let m = self.idx(j, i);
-                self.cut[m] = self.cut[k];
             }
         }
-        Ok(())
+        self.table.init(STYLE, None, false)
     }
 
     /// The cutoff of a type pair, for LAMMPS' `init_one`.
     pub fn init_one(&self, i: usize, j: usize) -> Result<f64> {
-        let (a, b) = if i <= j { (i, j) } else { (j, i) };
-        if self.n == 0 || b > self.n || !self.set[self.idx(a, b)] {
-            return Err(UserError(format!("{STYLE}: pair coefficients for types {a} {b} are not set")));
-        }
-        Ok(self.cut[self.idx(a, b)])
+        self.table
+            .cut_of(i, j)
+            .ok_or_else(|| UserError(format!("{STYLE}: pair coefficients for types {} {} are not set", i.min(j), i.max(j))))
     }
 
     /// cut² of every set pair, 0 for the others (what `Pair::init()` gives a non-hybrid style).
     pub fn cutsq_of_set_pairs(&self) -> Vec<f64> {
-        let n1 = self.n + 1;
-        let mut c = vec![0.0; n1 * n1];
-        for i in 1..n1 {
-            for j in 1..n1 {
-                let k = if i <= j { self.idx(i, j) } else { self.idx(j, i) };
-                if self.set[k] {
-                    c[i * n1 + j] = self.cut[k] * self.cut[k];
-                }
-            }
-        }
-        c
+        self.table.cutsq_of_set_pairs()
     }
 
     fn settings_or_err(&self) -> Result<&Settings> {
@@ -403,7 +355,7 @@ impl HeatGasLiquid {
         out.iter_mut().for_each(|v| *v = f64::INFINITY);
         for k in 0..p.nlocal.min(p.rho.len()) {
             let t = p.typ[k] as usize;
-            if self.active.get(t).copied().unwrap_or(false) && t < out.len() {
+            if self.table.is_active(p.typ[k]) && t < out.len() {
                 out[t] = out[t].min(p.rho[k]);
             }
         }
@@ -417,27 +369,18 @@ impl HeatGasLiquid {
     pub fn dt_estimate(&self, rho_min: &[f64], mass: &[f64], three_d: bool) -> Option<DtEstimate> {
         let s = self.settings.as_ref()?;
         let mut best: Option<DtEstimate> = None;
-        for i in 1..=self.n {
-            for j in i..=self.n {
-                if !self.set[self.idx(i, j)] {
+        for (i, j, k) in self.table.set_pairs() {
+            let h = self.table.cut[k];
+            let k_half = 0.5 * s.mean.conductance(self.kappa[i], self.kappa[j]);
+            for (a, b) in [(i, j), (j, i)] {
+                let (Some(&rho), Some(&m)) = (rho_min.get(a), mass.get(a)) else { continue };
+                if !(rho.is_finite() && rho_min.get(b).is_some_and(|r| r.is_finite())) {
                     continue;
                 }
-                let h = self.cut[self.idx(i, j)];
-                let k_half = 0.5 * s.mean.conductance(self.kappa[i], self.kappa[j]);
-                for (a, b) in [(i, j), (j, i)] {
-                    let (Some(&rho), Some(&m)) = (rho_min.get(a), mass.get(a)) else { continue };
-                    if !(rho.is_finite() && rho_min.get(b).is_some_and(|r| r.is_finite())) {
-                        continue;
-                    }
-                    let Some(c) = self.specific_heat(s, a, m) else { continue };
-                    let dt = dt_estimate_factor(three_d) * rho * c * h * h / k_half;
-                    let better = match best {
-                        Some(e) => dt < e.dt,
-                        None => true,
-                    };
-                    if better {
-                        best = Some(DtEstimate { dt, itype: a, jtype: b, rho, c, h, kappa: k_half });
-                    }
+                let Some(c) = self.specific_heat(s, a, m) else { continue };
+                let dt = dt_estimate_factor(three_d) * rho * c * h * h / k_half;
+                if best.is_none_or(|e| dt < e.dt) {
+                    best = Some(DtEstimate { dt, itype: a, jtype: b, rho, c, h, kappa: k_half });
                 }
             }
         }
@@ -494,8 +437,8 @@ impl HeatGasLiquid {
         self.temp.resize(nall, 0.0);
         for k in 0..nall {
             let t = p.typ[k] as usize;
-            let phase = match (self.active.get(t), self.phase.get(t)) {
-                (Some(&true), Some(&Some(ph))) => ph,
+            let phase = match (self.table.is_active(p.typ[k]), self.phase.get(t)) {
+                (true, Some(&Some(ph))) => ph,
                 _ => {
                     self.temp[k] = f64::NAN;
                     continue;
@@ -541,27 +484,27 @@ impl HeatGasLiquid {
         three_d: bool,
         newton: bool,
     ) -> Result<()> {
-        let n1 = self.n + 1;
-        if self.n == 0 || cutsq.len() != n1 * n1 || self.kappa.len() != n1 {
+        let n1 = self.table.n + 1;
+        if self.table.n == 0 || cutsq.len() != n1 * n1 || self.kappa.len() != n1 || p.mass.len() != n1 {
             return Err(UserError(format!(
-                "{STYLE}: lammps-dmp internal error: {} squared cutoffs for {} types",
+                "{STYLE}: lammps-dmp internal error: {} squared cutoffs and {} masses for {} types",
                 cutsq.len(),
-                self.n
+                p.mass.len(),
+                self.table.n
             )));
         }
         if desph.len() < p.x.len() {
             return Err(UserError(format!("{STYLE}: lammps-dmp internal error: no desph")));
         }
-        let mean = self.settings_or_err()?.mean;
+        let (mean, kernel) = {
+            let s = self.settings_or_err()?;
+            (s.mean, s.kernel)
+        };
         self.fill_temperatures(p)?;
-        let tab = Tables { pairs: PairTables { n1, cut: &self.cut, cutsq, param: &[] }, kappa: &self.kappa };
-        let temp = &self.temp[..];
-        match (three_d, mean) {
-            (false, MeanKind::Arithmetic) => exchange::<D2, Arithmetic, L>(tab, p, temp, desph, list, newton),
-            (false, MeanKind::Harmonic) => exchange::<D2, Harmonic, L>(tab, p, temp, desph, list, newton),
-            (true, MeanKind::Arithmetic) => exchange::<D3, Arithmetic, L>(tab, p, temp, desph, list, newton),
-            (true, MeanKind::Harmonic) => exchange::<D3, Harmonic, L>(tab, p, temp, desph, list, newton),
-        }
+        let t = &self.table;
+        let tab = &TypePairs::new(n1, cutsq, &t.cut, &t.param, p.mass, &[], false);
+        let (kappa, temp) = (&self.kappa[..], &self.temp[..]);
+        with_kernel(three_d, kernel, None, Exchange { tab, kappa, p, temp, desph, list, newton, mean });
         Ok(())
     }
 }
@@ -593,7 +536,7 @@ pub fn g6(v: f64) -> String {
 pub fn parse_settings(words: &[&str], ntypes: usize) -> Result<Settings> {
     let a = Args::new(STYLE, "pair_style", words);
     let (mut liquid, mut ltypes, mut gas_part) = (None, None, None);
-    let (mut gamma, mut molar_mass, mut gas_constant, mut mean) = (None, None, None, None);
+    let (mut gamma, mut molar_mass, mut gas_constant, mut mean, mut kernel) = (None, None, None, None, None);
     let mut seen: Vec<(&str, usize)> = Vec::new();
     let mut k = 0;
     while k < words.len() {
@@ -601,10 +544,10 @@ pub fn parse_settings(words: &[&str], ntypes: usize) -> Result<Settings> {
         let (values, what): (usize, &str) = match key {
             "liquid" => (5, "Ltypes kappa_l T_l0 E_l0 Cp_l"),
             "gas" => (2, "Gtypes kappa_g"),
-            "gamma" | "molar_mass" | "R" | "mean" => (1, "a value"),
+            "gamma" | "molar_mass" | "R" | "mean" | "kernel" => (1, "a value"),
             _ => {
                 return Err(a.error(format!(
-                    "pair_style argument {} must be liquid, gas or a keyword (gamma, molar_mass, R or mean), got '{key}'",
+                    "pair_style argument {} must be liquid, gas or a keyword (gamma, molar_mass, R, mean or kernel), got '{key}'",
                     k + 1
                 )))
             }
@@ -653,6 +596,15 @@ pub fn parse_settings(words: &[&str], ntypes: usize) -> Result<Settings> {
             }
             "molar_mass" => molar_mass = Some(a.real(k + 1, "molar_mass", Bound::Positive)?),
             "R" => gas_constant = Some(a.real(k + 1, "R", Bound::Positive)?),
+            "kernel" => {
+                kernel = Some(match words[k + 1] {
+                    "lucy" => KernelKind::Standard,
+                    "wendland" => KernelKind::Wendland,
+                    w => {
+                        return Err(a.error(format!("pair_style argument {} (kernel) must be lucy or wendland, got '{w}'", k + 2)))
+                    }
+                })
+            }
             _ => {
                 mean = Some(match words[k + 1] {
                     "arithmetic" => MeanKind::Arithmetic,
@@ -696,7 +648,8 @@ pub fn parse_settings(words: &[&str], ntypes: usize) -> Result<Settings> {
             (None, None)
         }
     };
-    Ok(Settings { liquid, gas, mean: mean.unwrap_or(MeanKind::Arithmetic), ltypes, gtypes })
+    let (mean, kernel) = (mean.unwrap_or(MeanKind::Arithmetic), kernel.unwrap_or_default());
+    Ok(Settings { liquid, gas, mean, kernel, ltypes, gtypes })
 }
 
 /// A type range's form (`2`, `*`, `2*`, `*3`, `1*3`), before the number of types is known.

@@ -12,48 +12,6 @@ use super::tally::Tally;
 use super::{NeighborList, Particles, Rates, NEIGHMASK};
 use crate::vec3::{dot, sub};
 
-/// Type-pair tables, row-major over (ntypes + 1)², mirrored: `at(i, j) == at(j, i)`.
-#[derive(Clone, Copy)]
-pub struct PairTables<'a> {
-    pub n1: usize,
-    pub cut: &'a [f64],
-    pub cutsq: &'a [f64],
-    /// viscosity α (Monaghan), μ (Morris) or diffusivity D (heat conduction)
-    pub param: &'a [f64],
-}
-
-impl PairTables<'_> {
-    #[inline(always)]
-    fn idx(&self, i: usize, j: usize) -> usize {
-        i * self.n1 + j
-    }
-}
-
-/// A neighbour j of atom i within the cutoff of their type pair, with the Lucy kernel's
-/// (1/r) dW/dr there (for `sph/heatgasliquid`; the loops below use [`TypePairs`]).
-pub(crate) struct Near {
-    pub j: usize,
-    pub jtype: usize,
-    pub wfd: f64,
-}
-
-/// The neighbour `jraw` of the atom at `xi` (type `itype`), if it is within the cutoff.
-#[inline(always)]
-pub(crate) fn near<D: Dim>(tab: &PairTables, x: &[[f64; 3]], typ: &[i32], xi: [f64; 3], itype: usize, jraw: i32) -> Option<Near> {
-    let j = (jraw & NEIGHMASK) as usize;
-    let del = sub(xi, x[j]);
-    let rsq = dot(del, del);
-    let jtype = typ[j] as usize;
-    let k = tab.idx(itype, jtype);
-    if rsq >= tab.cutsq[k] {
-        return None;
-    }
-    let h = tab.cut[k];
-    let ih = 1.0 / h;
-    let wfd = D::lucy_fd(h, rsq.sqrt(), ih, ih * ih);
-    Some(Near { j, jtype, wfd })
-}
-
 /// The constants of one type pair that the loops need, computed once per compute from the
 /// coefficients and LAMMPS' cut² (each exactly the value the loops would compute per pair: the
 /// tables save divisions and lookups, not accuracy).
@@ -233,7 +191,7 @@ impl<const EVERY_PAIR: bool> Viscous for AtomViscosity<'_, EVERY_PAIR> {
 
 /// The kernel's (1/r) dW/dr for a pair within the cutoff.
 #[inline(always)]
-fn kernel_fd<K: Kernel>(pc: &PairConst, rsq: f64) -> f64 {
+pub(crate) fn kernel_fd<K: Kernel>(pc: &PairConst, rsq: f64) -> f64 {
     K::fd(pc.h, rsq, pc.ih, pc.ihsq)
 }
 
@@ -259,7 +217,7 @@ fn neighbour<'r>(
 /// The neighbours of the atom at `xi` within the cutoff of their type pair, as [`neighbour`]
 /// gives them (an r² that is not below the cutoff, NaN aside, skips the neighbour).
 #[inline(always)]
-fn within_cutoff<'a>(
+pub(crate) fn within_cutoff<'a>(
     xi: [f64; 3],
     row: &'a [PairConst],
     x: &'a [[f64; 3]],

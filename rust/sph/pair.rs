@@ -494,6 +494,17 @@ pub fn parse_kernel(a: &Args, words: &[&str], fixed: &[&str], standard: &str) ->
     }
 }
 
+/// One `pair_coeff` line, read and checked ([`TypeTable::parse_coeff`]).
+pub struct CoeffLine<'w, T> {
+    pub args: Args<'w>,
+    /// the I and J type ranges
+    pub i: (usize, usize),
+    pub j: (usize, usize),
+    pub h: f64,
+    pub param: f64,
+    pub per_type: Option<T>,
+}
+
 /// The coefficients every SPH pair style keeps per type pair, row-major over (ntypes + 1)²
 /// (mirrored at `init`), and which types are set and interact.
 #[derive(Default)]
@@ -535,10 +546,55 @@ impl TypeTable {
     }
 
     /// `pair_coeff I J words...` of a style with the word list `names` (the type ranges
-    /// included) and h at `h_index`: `parse` reads the style's own words, giving the pair
-    /// parameter and per-type coefficients. Sets the type pairs (and `setflag`) and returns the
-    /// I range with the per-type coefficients for the caller to store; nothing changes unless
-    /// every word is good.
+    /// included) and h at `h_index`, read and checked without changing anything: `parse` reads
+    /// the style's own words, giving the pair parameter and per-type coefficients. (Allocates
+    /// the tables for `ntypes` types at the first line.)
+    #[allow(clippy::too_many_arguments)]
+    pub fn parse_coeff<'w, T>(
+        &mut self,
+        label: &'w str,
+        names: &[&str],
+        h_index: usize,
+        ntypes: usize,
+        words: &'w [&'w str],
+        parse: impl FnOnce(&Args) -> Result<(f64, Option<T>)>,
+    ) -> Result<CoeffLine<'w, T>> {
+        let args = Args::new(label, "pair_coeff", words);
+        args.expect_count(names)?;
+        if self.n == 0 {
+            self.allocate(ntypes);
+        }
+        let i = args.type_range(0, "I", self.n)?;
+        let j = args.type_range(1, "J", self.n)?;
+        let h = args.real(h_index, "h", Bound::Positive)?;
+        let (param, per_type) = parse(&args)?;
+        // I ranges above J set nothing: say so before anything is changed
+        if !(i.0..=i.1).any(|t| j.0.max(t) <= j.1) {
+            return Err(args.error(format!("pair_coeff {} {} sets no type pair (I must not exceed J)", words[0], words[1])));
+        }
+        Ok(CoeffLine { args, i, j, h, param, per_type })
+    }
+
+    /// Set the type pairs of a line read by [`Self::parse_coeff`] (and mark them in `setflag`).
+    pub fn apply<T>(&mut self, line: &CoeffLine<T>, setflag: &mut [i32]) {
+        for i in line.i.0..=line.i.1 {
+            if line.per_type.is_some() {
+                self.has_coeffs[i] = true;
+            }
+            for j in line.j.0.max(i)..=line.j.1 {
+                let k = self.idx(i, j);
+                self.cut[k] = line.h;
+                self.param[k] = line.param;
+                self.set[k] = true;
+                if let Some(s) = setflag.get_mut(k) {
+                    *s = 1;
+                }
+            }
+        }
+    }
+
+    /// [`Self::parse_coeff`] then [`Self::apply`]: the I range and the per-type coefficients,
+    /// if the style has them, for the caller to store.
     #[allow(clippy::too_many_arguments)]
     pub fn coeff<T>(
         &mut self,
@@ -550,34 +606,9 @@ impl TypeTable {
         setflag: &mut [i32],
         parse: impl FnOnce(&Args) -> Result<(f64, Option<T>)>,
     ) -> Result<Option<(RangeInclusive<usize>, T)>> {
-        let a = Args::new(label, "pair_coeff", words);
-        a.expect_count(names)?;
-        if self.n == 0 {
-            self.allocate(ntypes);
-        }
-        let (ilo, ihi) = a.type_range(0, "I", self.n)?;
-        let (jlo, jhi) = a.type_range(1, "J", self.n)?;
-        let h = a.real(h_index, "h", Bound::Positive)?;
-        let (param, per_type) = parse(&a)?;
-        // I ranges above J set nothing: say so before anything is changed
-        if !(ilo..=ihi).any(|i| jlo.max(i) <= jhi) {
-            return Err(a.error(format!("pair_coeff {} {} sets no type pair (I must not exceed J)", words[0], words[1])));
-        }
-        for i in ilo..=ihi {
-            if per_type.is_some() {
-                self.has_coeffs[i] = true;
-            }
-            for j in jlo.max(i)..=jhi {
-                let k = self.idx(i, j);
-                self.cut[k] = h;
-                self.param[k] = param;
-                self.set[k] = true;
-                if let Some(s) = setflag.get_mut(k) {
-                    *s = 1;
-                }
-            }
-        }
-        Ok(per_type.map(|c| (ilo..=ihi, c)))
+        let line = self.parse_coeff(label, names, h_index, ntypes, words, parse)?;
+        self.apply(&line, setflag);
+        Ok(line.per_type.map(|c| (line.i.0..=line.i.1, c)))
     }
 
     /// At `init`: mirrors the tables and finds the types this style acts on; with

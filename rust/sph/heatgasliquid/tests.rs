@@ -180,24 +180,26 @@ fn random_clouds_conserve_energy_and_flow_downhill() {
 }
 
 /// One liquid phase, equal masses and densities: the exchange is `sph/heatconduction` with
-/// D = κ m/(ρ C_p,l): (m²/ρ²) 2κ (E_i − E_j)/C_p = 2 m²/(2m) (2ρ/ρ²) D (E_i − E_j).
+/// D = κ m/(ρ C_p,l): (m²/ρ²) 2κ (E_i − E_j)/C_p = 2 m²/(2m) (2ρ/ρ²) D (E_i − E_j), with
+/// either kernel (the same `kernel` keyword on both styles).
 #[test]
 fn one_liquid_phase_is_heat_conduction() {
-    for three_d in [false, true] {
+    for (three_d, kernel) in [(false, "lucy"), (true, "lucy"), (false, "wendland"), (true, "wendland")] {
         let (kappa, cp, rho) = (0.3, 0.7, 1.1);
         let mut c = Cloud::random(70, three_d, 23, 1, 1.0);
         c.mass = vec![0.0, 0.9, 0.9];
         c.rho = vec![rho; c.x.len()];
         let ks = kappa.to_string();
         let cps = cp.to_string();
-        let mut p = style(&["liquid", "1", &ks, "1.0", "1.0", &cps, "gas", "2", "0.05"], 2, &[&["*", "*", "0.4"]]);
+        let mut p =
+            style(&["liquid", "1", &ks, "1.0", "1.0", &cps, "gas", "2", "0.05", "kernel", kernel], 2, &[&["*", "*", "0.4"]]);
         let ours = eval(&mut p, &c, three_d);
         // the liquid alone (no gas phase invented): type 1 only
-        let mut alone = style(&["liquid", "1*2", &ks, "1.0", "1.0", &cps], 2, &[&["*", "*", "0.4"]]);
+        let mut alone = style(&["kernel", kernel, "liquid", "1*2", &ks, "1.0", "1.0", &cps], 2, &[&["*", "*", "0.4"]]);
         assert_eq!(eval(&mut alone, &c, three_d), ours);
         let d = kappa * c.mass[1] / (rho * cp);
         let mut hc = SphPair::new(PairKind::HeatConduction);
-        hc.settings(&[]).unwrap();
+        hc.settings(&["kernel", kernel]).unwrap();
         let mut flags = vec![0; 9];
         hc.coeff(2, &["*", "*", &d.to_string(), "0.4"], &mut flags).unwrap();
         hc.init(None).unwrap();
@@ -210,9 +212,18 @@ fn one_liquid_phase_is_heat_conduction() {
         let scale = theirs.iter().fold(0.0f64, |a, b| a.max(b.abs()));
         assert!(scale > 0.0);
         for k in 0..n {
-            assert!((ours[k] - theirs[k]).abs() < 1e-13 * scale, "atom {k}: {} vs {}", ours[k], theirs[k]);
+            assert!((ours[k] - theirs[k]).abs() < 1e-13 * scale, "{kernel} atom {k}: {} vs {}", ours[k], theirs[k]);
         }
     }
+    // the kernels differ
+    let mut c = Cloud::random(70, false, 23, 1, 1.0);
+    c.mass = vec![0.0, 0.9, 0.9];
+    let with = |k: &str| {
+        eval(&mut style(&["liquid", "1*2", "0.3", "1.0", "1.0", "0.7", "kernel", k], 2, &[&["*", "*", "0.4"]]), &c, false)
+    };
+    assert_ne!(with("lucy"), with("wendland"));
+    let e = parse_settings(&["liquid", "1", "0.3", "1.0", "1.0", "0.7", "kernel", "gauss"], 1).unwrap_err().0;
+    assert!(e.ends_with("pair_style argument 8 (kernel) must be lucy or wendland, got 'gauss'"), "{e}");
 }
 
 /// Pairs beyond the cutoff LAMMPS set (0 for type pairs a hybrid style does not map here) and
@@ -290,10 +301,10 @@ fn settings_errors_name_the_argument() {
     assert_eq!(
         err(&[], 2),
         "pair_style sph/heatgasliquid: pair_style needs a liquid or a gas phase, or both ([liquid Ltypes kappa_l T_l0 \
-         E_l0 Cp_l] [gas Gtypes kappa_g] [gamma g] [molar_mass M] [R R] [mean arithmetic|harmonic], with at least one phase)"
+         E_l0 Cp_l] [gas Gtypes kappa_g] [gamma g] [molar_mass M] [R R] [mean arithmetic|harmonic] [kernel lucy|wendland], with at least one phase)"
     );
     assert!(err(&s(&[(6, "vapour")]), 2)
-        .contains("argument 7 must be liquid, gas or a keyword (gamma, molar_mass, R or mean), got 'vapour'"));
+        .contains("argument 7 must be liquid, gas or a keyword (gamma, molar_mass, R, mean or kernel), got 'vapour'"));
     // a phase or keyword given twice is refused, not the last one taken
     assert_eq!(
         err(&with(&["gamma", "1.3", "gamma", "1.5"]), 2),
@@ -329,7 +340,7 @@ fn settings_errors_name_the_argument() {
     assert!(err(&with(&["mean", "geometric"]), 2).contains("argument 11 (mean) must be arithmetic or harmonic, got 'geometric'"));
     assert!(err(&with(&["mean"]), 2).contains("pair_style keyword 'mean' (argument 10) needs a value"));
     assert!(err(&with(&["gamma", "1.3", "cv", "1"]), 2)
-        .contains("argument 12 must be liquid, gas or a keyword (gamma, molar_mass, R or mean), got 'cv'"));
+        .contains("argument 12 must be liquid, gas or a keyword (gamma, molar_mass, R, mean or kernel), got 'cv'"));
     assert!(err(&with(&["R", "1e300", "molar_mass", "1e-10"]), 2).contains("beyond double precision"));
 
     // defaults, and keywords in any order, the last one winning

@@ -2,14 +2,18 @@
 //! Debian LAMMPS, loaded as a plugin.
 //!
 //! The physics lives in safe Rust modules that know nothing about LAMMPS' memory layout:
-//! [`sph`] (kernels, equations of state — Tait, ideal gas, Lennard-Jones, Noble–Abel stiffened
-//! gas — the pair loops, and the liquid–gas heat exchange of `sph/heatgasliquid`), [`bond`]
-//! (the Kelvin–Voigt bond `kv`), [`integrate`] (the `fix sph` integrators), [`args`] (argument parsing with LAMMPS-style error messages).
+//! [`sph`] (one file per SPH pair style — Tait, ideal gas, Lennard-Jones and Noble–Abel
+//! stiffened-gas equations of state over shared force loops, heat conduction, the density sum,
+//! the liquid–gas heat exchange of `sph/heatgasliquid` — with the kernels and viscosity laws),
+//! [`bond`] (the Kelvin–Voigt bond `kv`), [`integrate`] (the `fix sph` integrators), [`ev`]
+//! (LAMMPS' energy/virial shares, for pair and bond styles), [`args`] (argument parsing with
+//! LAMMPS-style error messages).
 //! [`ffi`] is the one thin module that holds every `extern "C"` entry and all `unsafe`:
 //! it turns LAMMPS' raw arrays into slices and results into status codes.
 
 pub mod args;
 pub mod bond;
+pub mod ev;
 pub mod integrate;
 pub mod sph;
 pub mod vec3;

@@ -8,6 +8,8 @@
 
 pub mod kv;
 
+use crate::ev::{global_shares, tallied_ends};
+
 /// Per-atom arrays of local + ghost atoms that a bond loop reads.
 pub struct BondAtoms<'a> {
     pub nlocal: usize,
@@ -53,26 +55,12 @@ impl BondTally for EvTally<'_> {
 
     #[inline]
     fn bond(&mut self, i: usize, j: usize, ebond: f64, fbond: f64, del: [f64; 3]) {
-        let newton = self.newton;
-        // the ends this rank tallies: with newton_bond off, each owned end counts half
-        let ends = [i, j].map(|k| (k, newton || k < self.nlocal));
+        let (nlocal, newton) = (self.nlocal, self.newton);
         if let Some(e) = self.energy.as_deref_mut() {
-            if newton {
-                *e += ebond;
-            } else {
-                for &(_, own) in &ends {
-                    if own {
-                        *e += 0.5 * ebond;
-                    }
-                }
-            }
+            global_shares(nlocal, newton, i, j, |w| *e += w * ebond);
         }
         if let Some(ea) = self.eatom.as_deref_mut() {
-            for &(k, own) in &ends {
-                if own {
-                    ea[k] += 0.5 * ebond;
-                }
-            }
+            tallied_ends(nlocal, newton, i, j, |k| ea[k] += 0.5 * ebond);
         }
         if self.virial.is_none() && self.vatom.is_none() {
             return;
@@ -80,28 +68,10 @@ impl BondTally for EvTally<'_> {
         let [dx, dy, dz] = del;
         let v = [dx * dx * fbond, dy * dy * fbond, dz * dz * fbond, dx * dy * fbond, dx * dz * fbond, dy * dz * fbond];
         if let Some(g) = self.virial.as_deref_mut() {
-            if newton {
-                for k in 0..6 {
-                    g[k] += v[k];
-                }
-            } else {
-                for &(_, own) in &ends {
-                    if own {
-                        for k in 0..6 {
-                            g[k] += 0.5 * v[k];
-                        }
-                    }
-                }
-            }
+            global_shares(nlocal, newton, i, j, |w| (0..6).for_each(|k| g[k] += w * v[k]));
         }
         if let Some(va) = self.vatom.as_deref_mut() {
-            for &(a, own) in &ends {
-                if own {
-                    for k in 0..6 {
-                        va[a][k] += 0.5 * v[k];
-                    }
-                }
-            }
+            tallied_ends(nlocal, newton, i, j, |a| (0..6).for_each(|k| va[a][k] += 0.5 * v[k]));
         }
     }
 }

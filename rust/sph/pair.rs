@@ -438,6 +438,7 @@ impl Base {
     /// The warning for `dt` against `limits`, given once per distinct warning; keeps the
     /// acoustic limit for the ρ ≤ 0 error. `dt` ≤ 0: the time step is not known: no check.
     fn dt_check(&mut self, limits: &[Limit], dt: f64) -> Option<String> {
+        #[allow(clippy::neg_cmp_op_on_partial_ord, reason = "a NaN time step is not known either")]
         if !(dt > 0.0) {
             self.acoustic = None;
             return None;

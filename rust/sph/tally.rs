@@ -2,6 +2,8 @@
 //! tally no pair energy (all SPH styles): global virial and per-atom virial, newton on or off.
 //! Chosen once per compute: a scene that asks for no virial pays nothing per pair.
 
+use crate::ev::{global_shares, tallied_ends};
+
 pub trait Tally {
     /// Tally a central pair force `fpair·Δx` between i and j.
     fn pair(&mut self, i: usize, j: usize, fpair: f64, del: [f64; 3]);
@@ -43,39 +45,15 @@ impl Tally for VirialTally<'_> {
 }
 
 impl VirialTally<'_> {
-    /// Add one pair's virial `v`: all of it to the global sum with newton on, else half per
-    /// owned atom; half to each atom's per-atom virial (owned, or any with newton on).
+    /// Add one pair's virial `v` with LAMMPS' shares ([`crate::ev`]).
     #[inline]
     fn add(&mut self, i: usize, j: usize, v: [f64; 6]) {
+        let (nlocal, newton) = (self.nlocal, self.newton);
         if let Some(g) = self.global.as_deref_mut() {
-            if self.newton {
-                for k in 0..6 {
-                    g[k] += v[k];
-                }
-            } else {
-                if i < self.nlocal {
-                    for k in 0..6 {
-                        g[k] += 0.5 * v[k];
-                    }
-                }
-                if j < self.nlocal {
-                    for k in 0..6 {
-                        g[k] += 0.5 * v[k];
-                    }
-                }
-            }
+            global_shares(nlocal, newton, i, j, |w| (0..6).for_each(|k| g[k] += w * v[k]));
         }
         if let Some(a) = self.per_atom.as_deref_mut() {
-            if self.newton || i < self.nlocal {
-                for k in 0..6 {
-                    a[i][k] += 0.5 * v[k];
-                }
-            }
-            if self.newton || j < self.nlocal {
-                for k in 0..6 {
-                    a[j][k] += 0.5 * v[k];
-                }
-            }
+            tallied_ends(nlocal, newton, i, j, |e| (0..6).for_each(|k| a[e][k] += 0.5 * v[k]));
         }
     }
 }

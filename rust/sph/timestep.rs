@@ -43,7 +43,7 @@ pub struct Limit {
 
 /// Keep the tighter of two limits of the same kind.
 pub fn tighter(best: &mut Option<Limit>, candidate: Limit) {
-    if candidate.dt.is_finite() && candidate.dt > 0.0 && best.as_ref().map_or(true, |b| candidate.dt < b.dt) {
+    if candidate.dt.is_finite() && candidate.dt > 0.0 && best.as_ref().is_none_or(|b| candidate.dt < b.dt) {
         *best = Some(candidate);
     }
 }

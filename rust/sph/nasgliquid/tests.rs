@@ -28,6 +28,7 @@ fn energy_of(rho: f64, t: f64, n: &NasgParams) -> f64 {
 }
 
 #[test]
+#[allow(clippy::excessive_precision, reason = "the pinned values carry the digits the reference computation printed")]
 fn water_at_pinned_states() {
     // (T, ρ, e, P, c), evaluated in 40-digit decimal arithmetic from the formulas of physics.md
     let pinned = [

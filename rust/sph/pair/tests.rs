@@ -168,8 +168,8 @@ fn lj_long_range_correction_is_added_once_per_particle() {
     let r = (0.09f64 + 0.04 + 0.01).sqrt();
     let m = c.mass[1];
     let scalar = -m * m * (pr(0) + pr(1)) * lucy_f(r, h, true);
-    for k in 0..3 {
-        assert_relative_eq!(o.f[0][k], scalar * del[k], max_relative = 1e-12);
+    for (f, d) in o.f[0].iter().zip(del) {
+        assert_relative_eq!(*f, scalar * d, max_relative = 1e-12);
     }
 }
 
@@ -322,6 +322,7 @@ fn rho_sum_over_a_half_list_is_the_direct_sum() {
                 let keep = if keep_some { Some((&mask[..], 0b100)) } else { None };
                 assert!(p.rho_sum(&c.x, &c.typ, &c.mass, &mut rho, &list, &cutsq, three_d, (nlocal, newton), 2, keep).unwrap());
                 let mut beyond = 0;
+                #[allow(clippy::needless_range_loop, reason = "i indexes every per-atom array of the cloud")]
                 for i in 0..n {
                     let mut want =
                         if i < nlocal { c.mass[c.typ[i] as usize] * quartic(0.0, h(c.typ[i], c.typ[i]), three_d) } else { 0.0 };

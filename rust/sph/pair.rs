@@ -7,15 +7,8 @@
 //! ([`super::eos::EquationOfState`]) with a viscous term over the shared loops
 //! ([`super::force::ForceStyle`]); `sph/heatconduction` and `sph/rhosum` have their own loops.
 
-use super::heatconduction::HeatConduction;
-use super::idealgas::IdealGas;
 use super::kernel::{Dim, Kernel, KernelKind, Lucy, Wendland, D2, D3};
-use super::lj::Lj;
 use super::loops::TypePairs;
-use super::nasgliquid::NasgLiquid;
-use super::rhosum::RhoSum;
-use super::taitwater::TaitWater;
-use super::taitwater_morris::TaitWaterMorris;
 use super::tally::{NoTally, Tally, VirialTally};
 use super::timestep::{self, Limit};
 use super::viscosity::ViscosityRules;
@@ -24,7 +17,8 @@ use crate::args::{Args, Bound, Result, UserError};
 use std::ops::RangeInclusive;
 
 /// The registry: each SPH pair style of the [`SphPair`] handle, as `PairKind` variant, LAMMPS
-/// name and the type that implements it. A new style is one line here.
+/// name and the type that implements it ([`PairStyle`]). A new style is one line here (and
+/// its creator line in cpp-shim/register.cpp, which passes the `PairKind`).
 macro_rules! pair_styles {
     ($($kind:ident = $name:literal => $style:ty,)*) => {
         /// The SPH pair styles of the Rust core; crosses the C ABI (`dmp_pair_new`) as a C enum.
@@ -69,13 +63,13 @@ macro_rules! pair_styles {
 }
 
 pair_styles! {
-    TaitWater = "sph/taitwater" => TaitWater,
-    TaitWaterMorris = "sph/taitwater/morris" => TaitWaterMorris,
-    IdealGas = "sph/idealgas" => IdealGas,
-    Lj = "sph/lj" => Lj,
-    RhoSum = "sph/rhosum" => RhoSum,
-    HeatConduction = "sph/heatconduction" => HeatConduction,
-    NasgLiquid = "sph/nasgliquid" => NasgLiquid,
+    TaitWater = "sph/taitwater" => super::taitwater::TaitWater,
+    TaitWaterMorris = "sph/taitwater/morris" => super::taitwater_morris::TaitWaterMorris,
+    IdealGas = "sph/idealgas" => super::idealgas::IdealGas,
+    Lj = "sph/lj" => super::lj::Lj,
+    RhoSum = "sph/rhosum" => super::rhosum::RhoSum,
+    HeatConduction = "sph/heatconduction" => super::heatconduction::HeatConduction,
+    NasgLiquid = "sph/nasgliquid" => super::nasgliquid::NasgLiquid,
 }
 
 /// What a compute is asked to tally besides forces.

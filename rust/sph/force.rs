@@ -111,9 +111,9 @@ impl<E: EquationOfState, M: ViscousTerm> PairStyle for ForceStyle<E, M> {
             Some(if self.law_pair.get(sp.k).copied().unwrap_or(false) {
                 ("viscous", sp.nu_max, "mu/rho of the viscosity law")
             } else if M::MORRIS {
-                ("viscous", sp.param / sp.rho_min, "mu/rho")
+                ("viscous", sp.transport / sp.rho_min, "mu/rho")
             } else {
-                ("viscous", sp.param * sp.c * sp.h / 8.0, "alpha c h/8")
+                ("viscous", sp.transport * sp.c * sp.h / 8.0, "alpha c h/8")
             })
         })
     }

@@ -43,7 +43,7 @@ impl PairStyle for HeatConduction {
 
     /// The heat-diffusion limit C h²/D (C = 0.1 in 2D, 0.09 in 3D).
     fn dt_limits(&self, stats: &[[f64; 3]], three_d: bool) -> Vec<Limit> {
-        self.base.limits(stats, three_d, false, |sp| Some(("heat diffusion", sp.param, "pair_coeff D")))
+        self.base.limits(stats, three_d, false, |sp| Some(("heat diffusion", sp.transport, "pair_coeff D")))
     }
 
     fn compute<L: NeighborList>(

@@ -502,7 +502,7 @@ impl HeatGasLiquid {
         };
         self.fill_temperatures(p)?;
         let t = &self.table;
-        let tab = &TypePairs::new(n1, cutsq, &t.cut, &t.param, p.mass, &[], false);
+        let tab = &TypePairs::new(n1, cutsq, &t.cut, &t.transport, p.mass, &[], false);
         let (kappa, temp) = (&self.kappa[..], &self.temp[..]);
         with_kernel(three_d, kernel, None, Exchange { tab, kappa, p, temp, desph, list, newton, mean });
         Ok(())

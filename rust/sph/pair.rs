@@ -351,7 +351,7 @@ impl Base {
                 t.n
             )));
         }
-        Ok(TypePairs::new(n1, cutsq, &t.cut, &t.param, mass, law, lj_lrc))
+        Ok(TypePairs::new(n1, cutsq, &t.cut, &t.transport, mass, law, lj_lrc))
     }
 
     /// [`SphPair::local_type_stats`] with the style's sound speed `sound(k, type)` and μ/ρ of
@@ -407,7 +407,7 @@ impl Base {
             let sp = ScenePair {
                 k,
                 h: self.table.cut[k],
-                param: self.table.param[k],
+                transport: self.table.transport[k],
                 c: si[0].max(sj[0]),
                 rho_min: (-si[1]).min(-sj[1]),
                 nu_max: si[2].max(sj[2]),
@@ -453,8 +453,8 @@ pub struct ScenePair {
     pub k: usize,
     /// kernel support
     pub h: f64,
-    /// the pair's `pair_coeff` viscosity or diffusivity
-    pub param: f64,
+    /// the pair's transport coefficient ([`TypeTable::transport`])
+    pub transport: f64,
     /// the larger of the two types' largest sound speeds
     pub c: f64,
     /// the smaller of the two types' smallest densities
@@ -496,7 +496,8 @@ pub struct CoeffLine<'w, T> {
     pub i: (usize, usize),
     pub j: (usize, usize),
     pub h: f64,
-    pub param: f64,
+    /// the pair's transport coefficient ([`TypeTable::transport`])
+    pub transport: f64,
     pub per_type: Option<T>,
 }
 
@@ -509,8 +510,9 @@ pub struct TypeTable {
     pub set: Vec<bool>,
     /// kernel support h
     pub cut: Vec<f64>,
-    /// the pair's viscosity (α or μ) or diffusivity D, as the style reads it
-    pub param: Vec<f64>,
+    /// the pair's transport coefficient, as its style reads it: the viscosity (α of Monaghan's
+    /// term, μ of Morris') or the heat diffusivity D (0 for `sph/rhosum`)
+    pub transport: Vec<f64>,
     /// the type is in the I range of some `pair_coeff` (its per-type coefficients are set)
     pub has_coeffs: Vec<bool>,
     /// types that appear in a set pair (after `init`)
@@ -528,7 +530,7 @@ impl TypeTable {
             n: ntypes,
             set: vec![false; n2],
             cut: vec![0.0; n2],
-            param: vec![0.0; n2],
+            transport: vec![0.0; n2],
             has_coeffs: vec![false; ntypes + 1],
             active: vec![false; ntypes + 1],
         };
@@ -542,7 +544,7 @@ impl TypeTable {
 
     /// `pair_coeff I J words...` of a style with the word list `names` (the type ranges
     /// included) and h at `h_index`, read and checked without changing anything: `parse` reads
-    /// the style's own words, giving the pair parameter and per-type coefficients. (Allocates
+    /// the style's own words, giving the transport coefficient and per-type coefficients. (Allocates
     /// the tables for `ntypes` types at the first line.)
     #[allow(clippy::too_many_arguments)]
     pub fn parse_coeff<'w, T>(
@@ -562,12 +564,12 @@ impl TypeTable {
         let i = args.type_range(0, "I", self.n)?;
         let j = args.type_range(1, "J", self.n)?;
         let h = args.real(h_index, "h", Bound::Positive)?;
-        let (param, per_type) = parse(&args)?;
+        let (transport, per_type) = parse(&args)?;
         // I ranges above J set nothing: say so before anything is changed
         if !(i.0..=i.1).any(|t| j.0.max(t) <= j.1) {
             return Err(args.error(format!("pair_coeff {} {} sets no type pair (I must not exceed J)", words[0], words[1])));
         }
-        Ok(CoeffLine { args, i, j, h, param, per_type })
+        Ok(CoeffLine { args, i, j, h, transport, per_type })
     }
 
     /// Set the type pairs of a line read by [`Self::parse_coeff`] (and mark them in `setflag`).
@@ -579,7 +581,7 @@ impl TypeTable {
             for j in line.j.0.max(i)..=line.j.1 {
                 let k = self.idx(i, j);
                 self.cut[k] = line.h;
-                self.param[k] = line.param;
+                self.transport[k] = line.transport;
                 self.set[k] = true;
                 if let Some(s) = setflag.get_mut(k) {
                     *s = 1;
@@ -619,7 +621,7 @@ impl TypeTable {
             self.active[j] = true;
             let m = self.idx(j, i);
             self.cut[m] = self.cut[k];
-            self.param[m] = self.param[k];
+            self.transport[m] = self.transport[k];
             for t in [i, j] {
                 if let Some(what) = per_type.filter(|_| !self.has_coeffs[t]) {
                     return Err(UserError(format!(

@@ -76,3 +76,24 @@ impl<L: NeighborList> KernelLoop for HeatLoop<'_, '_, L> {
         loops::heat_conduction::<K, L>(self.tab, self.p, self.desph, self.list, self.newton)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::sph::cloud::*;
+
+    #[test]
+    fn heat_conduction_conserves_energy_and_flows_downhill() {
+        for three_d in [false, true] {
+            let c = Cloud::random(50, three_d, 5, 2);
+            let mut p = style(PairKind::HeatConduction, 2, &[&["*", "*", "0.1", "0.45"]], &[]);
+            let o = eval(&mut p, &c, &c.half_list(), three_d);
+            let total: f64 = o.desph.iter().sum();
+            let scale: f64 = o.desph.iter().map(|d| d.abs()).sum();
+            assert!(scale > 0.0);
+            assert!(total.abs() < 1e-13 * scale, "sum desph = {total}");
+            // the hottest particle with neighbours loses energy
+            let hot = (0..50).max_by(|&a, &b| c.esph[a].partial_cmp(&c.esph[b]).unwrap()).unwrap();
+            assert!(o.desph[hot] <= 0.0);
+        }
+    }
+}

@@ -71,6 +71,7 @@ impl EquationOfState for LjEos {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sph::cloud::*;
     use approx::assert_relative_eq;
 
     /// The low-density limit is the ideal gas, P → ρT.
@@ -96,5 +97,24 @@ mod tests {
         let h = (2.0f64 / 3.0).powf(1.0 / 6.0);
         assert!(lennard_jones_lrc(h).abs() < 1e-13);
         assert_relative_eq!(lennard_jones_lrc(1.0), 11.1701 * 0.5, max_relative = 1e-15);
+    }
+
+    #[test]
+    fn lj_long_range_correction_is_added_once_per_particle() {
+        let c = two_particles(true, false); // receding: no artificial viscosity
+        let h: f64 = 1.0;
+        let mut p = style(PairKind::Lj, 1, &[&["1", "1", "0.5", "1.0"]], &[]);
+        let mut c = c;
+        c.rho = vec![0.7, 0.65];
+        let o = eval(&mut p, &c, &c.half_list(), true);
+        let lrc = -11.1701 * (1.0 / h.powi(9) - 1.5 / h.powi(3));
+        let pr = |k: usize| lennard_jones_state(c.rho[k], c.esph[k] / c.cv[k]).0 / (c.rho[k] * c.rho[k]) + lrc;
+        let del = [-0.3, -0.2, -0.1];
+        let r = (0.09f64 + 0.04 + 0.01).sqrt();
+        let m = c.mass[1];
+        let scalar = -m * m * (pr(0) + pr(1)) * lucy_f(r, h, true);
+        for (f, d) in o.f[0].iter().zip(del) {
+            assert_relative_eq!(*f, scalar * d, max_relative = 1e-12);
+        }
     }
 }

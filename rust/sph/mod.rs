@@ -8,6 +8,8 @@
 //!   kernels), [`loops`] (the pair loops), [`tally`] (virial bookkeeping), [`timestep`]
 //!   (time-step limits), [`viscosity`] (the per-atom viscosity laws of the `viscosity` command).
 
+#[cfg(test)]
+mod cloud;
 pub mod eos;
 pub mod force;
 pub mod heatconduction;

@@ -119,3 +119,121 @@ impl<L: NeighborList> KernelLoop for DensityLoop<'_, L> {
         loops::rho_sum::<D, L, WENDLAND>(s.tab, s.x, s.typ, s.rho, s.list, s.nlocal, s.newton, s.keep)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::sph::cloud::*;
+
+    #[test]
+    fn rho_sum_of_a_lattice_is_its_density() {
+        for three_d in [false, true] {
+            let a: f64 = 0.1;
+            let n = if three_d { 9 } else { 21 };
+            let mut c = Cloud::random(0, three_d, 1, 1);
+            for i in 0..n {
+                for j in 0..n {
+                    for k in 0..(if three_d { n } else { 1 }) {
+                        c.x.push([i as f64 * a, j as f64 * a, k as f64 * a]);
+                        c.typ.push(1);
+                    }
+                }
+            }
+            let m = c.mass[1];
+            let p = style(PairKind::RhoSum, 1, &[&["1", "1", "0.35"]], &["1"]);
+            let mut rho = vec![0.0; c.x.len()];
+            let centre = if three_d { (n * n * n) / 2 } else { (n * n) / 2 };
+            let list = c.half_list();
+            let cutsq = p.cutsq_of_set_pairs();
+            let local = (c.x.len(), true);
+            assert!(p.rho_sum(&c.x, &c.typ, &c.mass, &mut rho, &list, &cutsq, three_d, local, 4, None).unwrap());
+            let expected = m / a.powi(if three_d { 3 } else { 2 });
+            assert_relative_eq!(rho[centre], expected, max_relative = 2e-3);
+            // nstep = 3: not on step 4
+            let p3 = style(PairKind::RhoSum, 1, &[&["1", "1", "0.35"]], &["3"]);
+            assert!(!p3.rho_sum(&c.x, &c.typ, &c.mass, &mut rho, &list, &cutsq, three_d, local, 4, None).unwrap());
+            // the Wendland C2 kernel sums to the lattice's density too, a little less closely at
+            // h = 3.5 a (2.5e-3 in 2D)
+            let pw = style(PairKind::RhoSum, 1, &[&["1", "1", "0.35"]], &["1", "kernel", "wendland"]);
+            let mut rho_w = vec![0.0; c.x.len()];
+            assert!(pw.rho_sum(&c.x, &c.typ, &c.mass, &mut rho_w, &list, &cutsq, three_d, local, 4, None).unwrap());
+            assert_relative_eq!(rho_w[centre], expected, max_relative = 4e-3);
+            assert!(rho_w[centre] != rho[centre]);
+        }
+    }
+    /// The half-list density sum against the definition, ρ_i = m_i W(0) + Σ_j m_j W(r_ij) over
+    /// every other atom, summed directly: two types with their own h, atoms beyond the cutoff,
+    /// the last atoms ghosts (a LAMMPS half list with newton: owned i, j owned or ghost, no
+    /// ghost–ghost pair), frozen atoms owned and ghost. With newton the ghosts end with the sum
+    /// of their owned neighbours' contributions (what the reverse communication adds to their
+    /// owner); without it their value is left as it was (the forward communication replaces it).
+    #[test]
+    fn rho_sum_over_a_half_list_is_the_direct_sum() {
+        let quartic = |rsq: f64, h: f64, three_d: bool| {
+            let w = (1.0 - rsq / (h * h)).powi(4);
+            // upstream's normalisations, 3465/(512 π h³) and 5/(π h²)
+            let pi = std::f64::consts::PI;
+            if three_d {
+                3465.0 / (512.0 * pi) * w / h.powi(3)
+            } else {
+                5.0 / pi * w / (h * h)
+            }
+        };
+        for three_d in [false, true] {
+            for keep_some in [false, true] {
+                let n = 60;
+                let nlocal = 45;
+                let c = Cloud::random(n, three_d, 7, 2);
+                let coeffs: &[&[&str]] = &[&["1", "1", "0.45"], &["2", "2", "0.35"], &["1", "2", "0.4"]];
+                let p = style(PairKind::RhoSum, 2, coeffs, &["1"]);
+                let cutsq = p.cutsq_of_set_pairs();
+                let h = |a: i32, b: i32| cutsq[a as usize * 3 + b as usize].sqrt();
+                let mask: Vec<i32> = (0..n).map(|k| if keep_some && k % 7 == 3 { 0b101 } else { 1 }).collect();
+                let frozen = |k: usize| keep_some && k % 7 == 3;
+                let list = OwnedList {
+                    atoms: (0..nlocal).collect(),
+                    neigh: (0..nlocal).map(|i| ((i + 1) as i32..n as i32).collect()).collect(),
+                };
+                let r2 = |i: usize, j: usize| {
+                    let d = sub(c.x[i], c.x[j]);
+                    dot(d, d)
+                };
+                for newton in [true, false] {
+                    let mut rho = c.rho.clone();
+                    let keep = if keep_some { Some((&mask[..], 0b100)) } else { None };
+                    assert!(p
+                        .rho_sum(&c.x, &c.typ, &c.mass, &mut rho, &list, &cutsq, three_d, (nlocal, newton), 2, keep)
+                        .unwrap());
+                    let mut beyond = 0;
+                    #[allow(clippy::needless_range_loop, reason = "i indexes every per-atom array of the cloud")]
+                    for i in 0..n {
+                        let mut want = if i < nlocal {
+                            c.mass[c.typ[i] as usize] * quartic(0.0, h(c.typ[i], c.typ[i]), three_d)
+                        } else {
+                            0.0
+                        };
+                        for j in 0..n {
+                            // owned atoms see everyone, ghosts only the owned atoms
+                            if j == i || (i >= nlocal && j >= nlocal) {
+                                continue;
+                            }
+                            let hh = h(c.typ[i], c.typ[j]);
+                            if r2(i, j) < hh * hh {
+                                want += c.mass[c.typ[j] as usize] * quartic(r2(i, j), hh, three_d);
+                            } else {
+                                beyond += 1;
+                            }
+                        }
+                        let got = rho[i];
+                        if frozen(i) && (i < nlocal || newton) {
+                            let kept = if i < nlocal { c.rho[i] } else { 0.0 };
+                            assert_eq!(got, kept, "frozen atom {i} (newton {newton})");
+                        } else if i < nlocal || newton {
+                            assert_relative_eq!(got, want, max_relative = 1e-13);
+                        }
+                    }
+                    assert!(beyond > 100, "the cloud must have pairs beyond the cutoff ({beyond})");
+                }
+            }
+        }
+    }
+}

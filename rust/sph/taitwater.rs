@@ -63,6 +63,7 @@ impl EquationOfState for TaitEos {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sph::cloud::*;
     use approx::assert_relative_eq;
 
     #[test]
@@ -79,5 +80,22 @@ mod tests {
             - tait_p_over_rho2(1000.0 - eps, 1000.0, b) * (1000.0f64 - eps).powi(2))
             / (2.0 * eps);
         assert_relative_eq!(dp, 100.0, max_relative = 1e-7);
+    }
+
+    #[test]
+    fn taitwater_two_particles_equal_the_closed_form() {
+        for three_d in [false, true] {
+            for approaching in [true, false] {
+                let c = two_particles(three_d, approaching);
+                let (rho0, c0, alpha, h) = (1000.0, 10.0, 0.8, 0.5);
+                let mut p = style(PairKind::TaitWater, 1, &[&["1", "1", "1000", "10", "0.8", "0.5"]], &[]);
+                let o = eval(&mut p, &c, &c.half_list(), three_d);
+
+                let b = c0 * c0 * rho0 / 7.0;
+                let pr = |k: usize| b * ((c.rho[k] / rho0).powi(7) - 1.0) / c.rho[k].powi(2);
+                let cp = monaghan_closed_form(&c, [pr(0), pr(1)], c0, alpha, h, three_d);
+                assert_pair_rates(&o, &c, &cp);
+            }
+        }
     }
 }

@@ -6,7 +6,9 @@
 //! arithmetic outside this crate.
 
 use super::*;
+use crate::sph::cloud::*;
 use crate::sph::idealgas::ideal_gas_state;
+use crate::sph::pair::PairStyle;
 use approx::assert_relative_eq;
 
 /// Liquid water, ECOGEN's NASG set (physics.md).
@@ -166,4 +168,174 @@ fn large_p_inf_resolves_small_perturbations() {
         let tol = 3.0 * eps * lin.abs() + 2.0 * p_tol(p0, rho0, &n);
         assert!((dp - lin).abs() <= tol, "eps {eps}: dP {dp} vs c^2 drho {lin} (tolerance {tol})");
     }
+}
+
+// ---------------------------------------------------------------------------------------
+// the style: two-particle closed forms, conservation, the limits of the state, the arguments
+
+/// pair_coeff words of a water-like NASG liquid in reduced units (P ~ 1, c ~ 10 at ρ ~ 1):
+/// I J c0 alpha h Cp Cv gamma Pinf b q qprime.
+const NASG_COEFF: [&str; 12] = ["1", "1", "10", "0.8", "0.5", "2.0", "1.5", "1.19", "70", "0.3", "-2", "0.1"];
+fn nasg_p(rho: f64, e: f64) -> f64 {
+    // the paper's form, with v = 1/ρ: P = (γ − 1)(e − q)/(v − b) − γ P∞
+    0.19 * (e + 2.0) / (1.0 / rho - 0.3) - 1.19 * 70.0
+}
+/// Two particles within h: force, drho and desph equal the Monaghan closed form with P from the
+/// NASG EOS and c = c0 in the viscosity, approaching (viscous) and receding, 2D and 3D.
+#[test]
+fn nasgliquid_two_particles_equal_the_closed_form() {
+    for three_d in [false, true] {
+        for approaching in [true, false] {
+            let mut c = two_particles(three_d, approaching);
+            c.rho = vec![1.02, 0.97];
+            c.esph = vec![380.0, 420.0];
+            let (c0, alpha, h) = (10.0, 0.8, 0.5);
+            let mut p = style(PairKind::NasgLiquid, 1, &[&NASG_COEFF], &[]);
+            let o = eval(&mut p, &c, &c.half_list(), three_d);
+
+            let m = c.mass[1];
+            let pr = |k: usize| nasg_p(c.rho[k], c.esph[k] / m);
+            assert!(pr(0) > 0.0 && pr(1) > 0.0);
+            let cp = monaghan_closed_form(&c, [pr(0) / c.rho[0].powi(2), pr(1) / c.rho[1].powi(2)], c0, alpha, h, three_d);
+            assert_eq!(cp.dvdr < 0.0, approaching);
+            assert_pair_rates(&o, &c, &cp);
+        }
+    }
+}
+/// Per-type coefficients come from the I range; two types with different EOS conserve
+/// momentum and energy like the other force styles.
+#[test]
+fn nasgliquid_two_types_conserve_momentum_and_energy() {
+    let t2 = ["2", "2", "5", "0.3", "0.45", "1.0", "0.7", "1.4", "0", "0", "0", "0"];
+    let t12 = ["1", "2", "10", "0.5", "0.4", "2.0", "1.5", "1.19", "70", "0.3", "-2", "0.1"];
+    for three_d in [false, true] {
+        let mut c = Cloud::random(60, three_d, 13, 2);
+        c.esph.iter_mut().for_each(|e| *e *= 250.0);
+        let mut p = style(PairKind::NasgLiquid, 2, &[&t12, &t2], &[]);
+        let mut s = NasgLiquid::new("pair_style sph/nasgliquid".into());
+        for w in [&t12, &t2] {
+            s.coeff(2, w, &mut [0; 9]).unwrap();
+        }
+        assert_eq!(s.coeffs()[1].n.gamma, 1.19);
+        assert_eq!(s.coeffs()[2].n.gamma, 1.4);
+        let o = eval(&mut p, &c, &c.half_list(), three_d);
+        assert_conserves(&o, &c, &format!("nasgliquid 3d={three_d}"));
+    }
+}
+fn nasg_error(c: &Cloud) -> String {
+    let mut p = style(PairKind::NasgLiquid, 1, &[&NASG_COEFF], &[]);
+    let n = c.x.len();
+    let (mut f, mut dr, mut de) = (vec![[0.0; 3]; n], vec![0.0; n], vec![0.0; n]);
+    let mut rates = Rates { f: &mut f, drho: &mut dr, desph: &mut de };
+    let cutsq = p.cutsq_of_set_pairs();
+    p.compute(&c.particles(), &mut rates, &c.half_list(), &cutsq, false, true, VirialRequest::default()).unwrap_err().0
+}
+/// ρ at or beyond 1/b, and a negative NASG temperature (e below q + (v − b)P∞, e.g. e < q),
+/// end the run naming the atom, its state and the limit.
+#[test]
+fn nasgliquid_states_outside_the_eos_name_the_atom_and_the_limit() {
+    let mut c = Cloud::random(3, false, 9, 1);
+    c.esph = vec![400.0; 3];
+    c.tag[1] = 42;
+    let m = c.mass[1];
+    // just below the covolume limit 1/b = 3.333...: fine
+    c.rho[1] = 3.3333;
+    let mut p = style(PairKind::NasgLiquid, 1, &[&NASG_COEFF], &[]);
+    let (mut f, mut dr, mut de) = (vec![[0.0; 3]; 3], vec![0.0; 3], vec![0.0; 3]);
+    let cutsq = p.cutsq_of_set_pairs();
+    let mut rates = Rates { f: &mut f, drho: &mut dr, desph: &mut de };
+    p.compute(&c.particles(), &mut rates, &c.half_list(), &cutsq, false, true, VirialRequest::default()).unwrap();
+    c.rho[1] = 1.0 / 0.3;
+    let e = nasg_error(&c);
+    assert!(e.starts_with("pair_style sph/nasgliquid: atom 42 has a state its equation of state cannot represent (rho = 3.3333333333333335, esph = 400.0): rho must stay below the covolume limit 1/b = 3.3333333333333335"), "{e}");
+    c.rho[1] = 5.0;
+    assert!(nasg_error(&c).contains("atom 42"));
+
+    // T = 0 at e = q + (v − b) P∞; just below it: negative temperature
+    c.rho[1] = 1.0;
+    let e_min = -2.0 + (1.0 - 0.3) * 70.0;
+    c.esph[1] = m * e_min * (1.0 + 1e-9);
+    let mut rates = Rates { f: &mut f, drho: &mut dr, desph: &mut de };
+    p.compute(&c.particles(), &mut rates, &c.half_list(), &cutsq, false, true, VirialRequest::default()).unwrap();
+    c.esph[1] = m * e_min * (1.0 - 1e-9);
+    let e = nasg_error(&c);
+    assert!(e.contains("atom 42 has a state its equation of state cannot represent (rho = 1.0"), "{e}");
+    assert!(e.contains("its NASG temperature T = -"), "{e}");
+    assert!(e.contains("must be at least q + (1/rho - b) Pinf = 47"), "{e}");
+    c.esph[1] = m * (-2.0 - 1.0); // e < q
+    assert!(nasg_error(&c).contains("its NASG temperature T = -"));
+}
+/// The values of `compute sph/nasg/atom`: P and T of the group's atoms of NASG types, 0 for
+/// the rest, NaN where the EOS is undefined.
+#[test]
+fn nasgliquid_per_atom_pressure_and_temperature() {
+    let p = style(PairKind::NasgLiquid, 2, &[&NASG_COEFF], &[]);
+    let mass = [0.0, 2.0, 3.0];
+    let typ = [1, 1, 2, 1, 1];
+    let rho = [1.1, 0.9, 1.0, 4.0, 1.0];
+    let esph = [720.0, 610.0, 100.0, 100.0, 100.0];
+    let mask = [1, 1, 1, 1, 0];
+    let mut out = [[7.0; 2]; 5];
+    p.nasg_atom_values(&mask, 1, &typ, &rho, &esph, &mass, &mut out).unwrap();
+    for i in 0..2 {
+        let e = esph[i] / 2.0;
+        assert_relative_eq!(out[i][0], nasg_p(rho[i], e), max_relative = 1e-13);
+        assert_relative_eq!(out[i][1], ((e + 2.0) - (1.0 / rho[i] - 0.3) * 70.0) / 1.5, max_relative = 1e-13);
+    }
+    assert_eq!(out[2], [0.0; 2]); // type 2 has no NASG coefficients
+    assert!(out[3][0].is_nan() && out[3][1].is_nan()); // beyond 1/b
+    assert_eq!(out[4], [0.0; 2]); // not in the group
+    let t = style(PairKind::TaitWater, 1, &[&["1", "1", "1000", "10", "1.0", "0.1"]], &[]);
+    assert!(t.nasg_atom_values(&mask, 1, &typ, &rho, &esph, &mass, &mut out).is_err());
+}
+#[test]
+fn nasgliquid_coefficient_errors_name_the_argument() {
+    let mut p = SphPair::new(PairKind::NasgLiquid);
+    let mut flags = vec![0; 4];
+    let with = |k: usize, w: &'static str| {
+        let mut v = NASG_COEFF.to_vec();
+        v[k] = w;
+        v
+    };
+    let e = p.coeff(1, &NASG_COEFF[..11], &mut flags).unwrap_err();
+    assert_eq!(
+        e.0,
+        "pair_style sph/nasgliquid: pair_coeff expects 12 arguments (I J c0 alpha h Cp Cv gamma Pinf b q qprime), got 11"
+    );
+    let cases = [
+        (2, "-1", "argument 3 (c0) must be a number >= 0, got '-1'"),
+        (3, "x", "argument 4 (alpha) must be a number >= 0, got 'x'"),
+        (4, "0", "argument 5 (h) must be a number > 0, got '0'"),
+        (5, "0", "argument 6 (Cp) must be a number > 0, got '0'"),
+        (6, "-3", "argument 7 (Cv) must be a number > 0, got '-3'"),
+        (7, "1", "argument 8 (gamma) must be a number > 1, got '1'"),
+        (7, "0.9", "argument 8 (gamma) must be a number > 1, got '0.9'"),
+        (8, "-1e5", "argument 9 (Pinf) must be a number >= 0, got '-1e5'"),
+        (8, "inf", "argument 9 (Pinf) must be a number >= 0, got 'inf'"),
+        (9, "-1e-4", "argument 10 (b) must be a number >= 0, got '-1e-4'"),
+        (10, "q", "argument 11 (q) must be a number, got 'q'"),
+        (11, "nan", "argument 12 (qprime) must be a number, got 'nan'"),
+    ];
+    for (k, w, msg) in cases {
+        let e = p.coeff(1, &with(k, w), &mut flags).unwrap_err();
+        assert!(e.0.starts_with("pair_style sph/nasgliquid: pair_coeff ") && e.0.ends_with(msg), "{}", e.0);
+    }
+    let e = p.coeff(1, &with(8, "1.7e308"), &mut flags).unwrap_err();
+    assert!(e.0.contains("give gamma Pinf beyond double precision"), "{}", e.0);
+    assert!(flags.iter().all(|&f| f == 0));
+
+    // types 1 and 2 interact, but type 2 never got its own NASG coefficients
+    let mut p = SphPair::new(PairKind::NasgLiquid);
+    let mut flags = vec![0; 9];
+    let mut w = NASG_COEFF.to_vec();
+    w[1] = "*";
+    p.coeff(2, &w, &mut flags).unwrap();
+    let e = p.init(None).unwrap_err();
+    assert!(
+        e.0.contains(
+            "type 2 has no NASG coefficients c0 Cp Cv gamma Pinf b q qprime (give a pair_coeff whose I range includes 2)"
+        ),
+        "{}",
+        e.0
+    );
 }

@@ -47,6 +47,9 @@ pub struct ForceStyle<E: EquationOfState, M> {
     law_pair: Vec<bool>,
     /// per atom, what [`loops::AtomViscosity`] reads (μ/(cρ) or μ), refilled every compute
     visc_atom: Vec<f64>,
+    /// [`PairStyle::prepare`] filled `state` and the owned atoms' `visc_atom` for the next
+    /// compute, whose caller brings the ghosts' viscosities from their owners
+    prepared: bool,
     _viscous: PhantomData<M>,
 }
 
@@ -59,6 +62,7 @@ impl<E: EquationOfState, M: ViscousTerm> PairStyle for ForceStyle<E, M> {
             laws: Vec::new(),
             law_pair: Vec::new(),
             visc_atom: Vec::new(),
+            prepared: false,
             _viscous: PhantomData,
         }
     }
@@ -122,6 +126,23 @@ impl<E: EquationOfState, M: ViscousTerm> PairStyle for ForceStyle<E, M> {
         self.law_pair.iter().any(|&b| b)
     }
 
+    /// The per-atom state of every atom and the viscosities of the owned ones, evaluated once
+    /// where each atom is owned: the ghosts' viscosities come from their owners.
+    fn prepare(&mut self, p: &Particles) -> Result<bool> {
+        self.prepared = false;
+        if !self.uses_atom_viscosity() {
+            return Ok(false);
+        }
+        self.fill_state(p)?;
+        self.fill_viscosity(p, p.nlocal)?;
+        self.prepared = true;
+        Ok(true)
+    }
+
+    fn atom_viscosity_mut(&mut self) -> &mut [f64] {
+        &mut self.visc_atom
+    }
+
     fn pressure_temperature(
         &self,
         mask: &[i32],
@@ -161,10 +182,14 @@ impl<E: EquationOfState, M: ViscousTerm> PairStyle for ForceStyle<E, M> {
         newton: bool,
         virial: VirialRequest,
     ) -> Result<()> {
-        self.fill_state(p)?;
         let per_atom = self.uses_atom_viscosity();
-        if per_atom {
-            self.fill_viscosity(p)?;
+        if !std::mem::take(&mut self.prepared) {
+            self.fill_state(p)?;
+            if per_atom {
+                self.fill_viscosity(p, p.x.len())?;
+            }
+        } else if self.state.len() != p.x.len() || (per_atom && self.visc_atom.len() != p.x.len()) {
+            return Err(UserError(format!("{}: lammps-dmp internal error: the atoms changed since prepare", self.base.label)));
         }
         let tab = &self.base.tables(cutsq, p.mass, &self.law_pair, E::LONG_RANGE_CORRECTION)?;
         // every pair that can interact (cut² > 0) has laws on both types: no test per pair
@@ -302,18 +327,19 @@ impl<E: EquationOfState, M: ViscousTerm> ForceStyle<E, M> {
     }
 
     /// Fill the per-atom viscosity coefficient the loops read (μ/(cρ) for Monaghan's form, μ
-    /// for Morris') from each atom's law, and reject an owned atom whose law cannot give one,
-    /// naming it and its temperature.
-    fn fill_viscosity(&mut self, p: &Particles) -> Result<()> {
+    /// for Morris') from each atom's law for the first `upto` atoms (all, or the owned ones),
+    /// and reject an owned atom whose law cannot give one, naming it and its temperature.
+    fn fill_viscosity(&mut self, p: &Particles, upto: usize) -> Result<()> {
         let nall = p.x.len();
         let nlocal = p.nlocal.min(nall);
         self.visc_atom.resize(nall, 0.0);
-        let (laws, state, out) = (&self.laws, &self.state[..nall], &mut self.visc_atom[..nall]);
-        let (typ, rho, esph, cv) = (&p.typ[..nall], &p.rho[..nall], &p.esph[..nall], &p.cv[..nall]);
+        let n = upto.min(nall);
+        let (laws, state, out) = (&self.laws, &self.state[..n], &mut self.visc_atom[..n]);
+        let (typ, rho, esph, cv) = (&p.typ[..n], &p.rho[..n], &p.esph[..n], &p.cv[..n]);
         // one pass, the validity of each atom folded into a flag (the conditions of
         // `atom_viscosity` and c ρ > 0 of the Monaghan form); the atom is named below
         let mut ok = true;
-        for k in 0..nall {
+        for k in 0..n {
             let Some(Some(law)) = laws.get(typ[k] as usize) else {
                 out[k] = f64::NAN;
                 continue;
@@ -523,6 +549,58 @@ mod tests {
             }
         }
     }
+    /// On a rank with ghosts: the owned atoms' viscosities of `prepare`, brought to the ghosts
+    /// from their owners (as LAMMPS' forward communication does), give the rates of the compute
+    /// that evaluates every atom's law itself.
+    #[test]
+    fn viscosities_from_the_owners_equal_the_ghosts_own() {
+        let (nlocal, n) = (40, 60);
+        for kind in [PairKind::TaitWater, PairKind::TaitWaterMorris] {
+            let mut c = Cloud::random(n, true, 17, 2);
+            for k in 0..n {
+                c.esph[k] = 280.0 + 60.0 * (k as f64 / n as f64);
+            }
+            // atoms 40..60 are ghost images of 0..20
+            for g in nlocal..n {
+                let o = g - nlocal;
+                (c.rho[g], c.esph[g], c.cv[g], c.typ[g], c.tag[g]) = (c.rho[o], c.esph[o], c.cv[o], c.typ[o], c.tag[o]);
+            }
+            let list = OwnedList {
+                atoms: (0..nlocal).collect(),
+                neigh: (0..nlocal).map(|i| (i as i32 + 1..n as i32).collect()).collect(),
+            };
+            let coeffs: &[&[&str]] = &[&["*", "*", "1.0", "3.0", "0.05", "0.4"]];
+            let laws = ["arrhenius 1.83e-4 1879.9 type 1", "sutherland 1.458e-6 110.4 type 2"];
+            // `scale`: None, the compute evaluates every law; Some(s), the ghosts get s times their owner's
+            let run = |scale: Option<f64>| {
+                let mut p = with_laws(kind, 2, coeffs, &laws);
+                let parts = Particles { nlocal, ..c.particles() };
+                if let Some(s) = scale {
+                    assert!(p.prepare(&parts).unwrap());
+                    let a = p.atom_viscosity_mut();
+                    for g in nlocal..n {
+                        a[g] = s * a[g - nlocal];
+                    }
+                }
+                let mut o = Out { f: vec![[0.0; 3]; n], drho: vec![0.0; n], desph: vec![0.0; n] };
+                let mut r = Rates { f: &mut o.f, drho: &mut o.drho, desph: &mut o.desph };
+                let cutsq = p.cutsq_of_set_pairs();
+                p.compute(&parts, &mut r, &list, &cutsq, true, true, VirialRequest::default()).unwrap();
+                o
+            };
+            let (own, from_owners) = (run(None), run(Some(1.0)));
+            assert!(own.f.iter().any(|f| f[0] != 0.0));
+            assert_eq!(own.f, from_owners.f, "{kind:?}");
+            assert_eq!(own.drho, from_owners.drho);
+            assert_eq!(own.desph, from_owners.desph);
+            // the compute reads what arrived for the ghosts
+            assert_ne!(run(Some(2.0)).f, own.f, "{kind:?}");
+        }
+        // a style without per-atom viscosities has nothing to prepare
+        let mut plain = style(PairKind::TaitWater, 1, &[&["*", "*", "1.0", "3.0", "0.05", "0.4"]], &[]);
+        assert!(!plain.prepare(&Cloud::random(3, true, 1, 1).particles()).unwrap());
+    }
+
     #[test]
     fn an_atom_outside_its_law_is_named_with_its_temperature() {
         let mut c = Cloud::random(10, false, 2, 1);

@@ -150,6 +150,22 @@ impl SphPair {
         each_style!(&self.0, s => s.uses_atom_viscosity())
     }
 
+    /// The first half of a compute on a rank with ghosts, for a style with per-atom
+    /// viscosities: the per-atom state of every atom and the viscosities of the owned atoms,
+    /// each evaluated once where it is owned. Returns whether it did; the caller then brings the
+    /// ghosts' viscosities from their owners ([`Self::atom_viscosity_mut`], LAMMPS' forward
+    /// communication) before [`Self::compute`], which then uses them. Without it, `compute`
+    /// evaluates every atom's viscosity itself.
+    pub fn prepare(&mut self, p: &Particles) -> Result<bool> {
+        each_style!(&mut self.0, s => s.prepare(p))
+    }
+
+    /// The per-atom viscosities (local + ghost atoms) of the last [`Self::prepare`]; empty for
+    /// a style without them.
+    pub fn atom_viscosity_mut(&mut self) -> &mut [f64] {
+        each_style!(&mut self.0, s => s.atom_viscosity_mut())
+    }
+
     /// `compute sph/nasg/atom`: pressure and temperature of each of the `mask.len()` atoms that
     /// is in the group (`mask & groupbit`) and of a type with coefficients, 0 for the others;
     /// NaN for both where the equation of state is undefined. Only styles whose equation of
@@ -245,6 +261,16 @@ pub trait PairStyle {
 
     fn uses_atom_viscosity(&self) -> bool {
         false
+    }
+
+    /// See [`SphPair::prepare`]: nothing to prepare unless the style has per-atom viscosities.
+    fn prepare(&mut self, _p: &Particles) -> Result<bool> {
+        Ok(false)
+    }
+
+    /// See [`SphPair::atom_viscosity_mut`].
+    fn atom_viscosity_mut(&mut self) -> &mut [f64] {
+        &mut []
     }
 
     /// See [`SphPair::nasg_atom_values`].

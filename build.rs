@@ -77,7 +77,11 @@ fn mpi_include_dirs() -> Vec<PathBuf> {
 fn main() {
     let manifest = PathBuf::from(env::var("CARGO_MANIFEST_DIR").unwrap());
     println!("cargo:rerun-if-changed=cpp-shim");
-    println!("cargo:rerun-if-changed=rust/ffi.rs");
+    // the C ABI: rust/ffi.rs, and the enums of the core it exports (cbindgen.toml's include)
+    const ABI_SOURCES: [&str; 3] = ["rust/ffi.rs", "rust/sph/pair.rs", "rust/integrate.rs"];
+    for f in ABI_SOURCES {
+        println!("cargo:rerun-if-changed={f}");
+    }
     println!("cargo:rerun-if-changed=cbindgen.toml");
     println!("cargo:rerun-if-env-changed=DMP_LAMMPS_TREE");
 
@@ -92,9 +96,9 @@ fn main() {
     //    ABI changed; the test suite fails if the committed copy is stale)
     let cfg =
         cbindgen::Config::from_file(manifest.join("cbindgen.toml")).unwrap_or_else(|e| fail(&format!("cbindgen.toml: {e}")));
-    cbindgen::Builder::new()
-        .with_config(cfg)
-        .with_src(manifest.join("rust/ffi.rs"))
+    ABI_SOURCES
+        .iter()
+        .fold(cbindgen::Builder::new().with_config(cfg), |b, f| b.with_src(manifest.join(f)))
         .generate()
         .unwrap_or_else(|e| fail(&format!("cbindgen: {e}")))
         .write_to_file(manifest.join("cpp-shim/dmp_core.h"));

@@ -1,3 +1,6 @@
+/* The C ABI of lammps-dmp. The contract every function relies on (pointers, handles, strings)
+   is the `# Safety` section at the top of rust/ffi.rs. */
+
 #ifndef DMP_CORE_H
 #define DMP_CORE_H
 
@@ -8,6 +11,63 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
+
+/**
+ * What `compute sph/rho/atom`, `sph/e/atom` and `sph/t/atom` report; crosses the C ABI
+ * (`dmp_compute_sph_atom`) as the C enum `DmpAtomQuantity`.
+ */
+typedef enum DmpAtomQuantity {
+  DmpAtomQuantity_Density,
+  DmpAtomQuantity_Energy,
+  /**
+   * T = esph/cv (0 where cv ≤ 0, which has no temperature)
+   */
+  DmpAtomQuantity_Temperature,
+} DmpAtomQuantity;
+
+/**
+ * The stages of `fix sph` and `fix sph/stationary` ([`dmp_fix_sph`]). Every stage fails,
+ * naming the atom, when a value it reads or writes is NaN or infinite.
+ */
+typedef enum DmpFixStage {
+  /**
+   * fix sph before the setup force evaluation: v_est = v
+   */
+  DmpFixStage_Setup = 0,
+  /**
+   * fix sph's first half step
+   */
+  DmpFixStage_Initial = 1,
+  /**
+   * fix sph's second half step
+   */
+  DmpFixStage_Final = 2,
+  /**
+   * fix sph/stationary, both half steps: E and ρ only
+   */
+  DmpFixStage_StationaryHalf = 3,
+  /**
+   * fix sph after a run's setup force evaluation: force and rates are finite
+   */
+  DmpFixStage_CheckMoving = 8,
+  /**
+   * fix sph/stationary after a run's setup force evaluation: rates are finite
+   */
+  DmpFixStage_CheckStationary = 9,
+} DmpFixStage;
+
+/**
+ * The SPH pair styles of the Rust core; crosses the C ABI (`dmp_pair_new`) as a C enum.
+ */
+typedef enum DmpPairKind {
+  DmpPairKind_TaitWater,
+  DmpPairKind_TaitWaterMorris,
+  DmpPairKind_IdealGas,
+  DmpPairKind_Lj,
+  DmpPairKind_RhoSum,
+  DmpPairKind_HeatConduction,
+  DmpPairKind_NasgLiquid,
+} DmpPairKind;
 
 /**
  * A `bond_style kv` instance, owned by its C++ `Bond`.
@@ -162,30 +222,52 @@ extern "C" {
 #endif // __cplusplus
 
 /**
- * Create a pair style: kind 0 sph/taitwater, 1 sph/taitwater/morris, 2 sph/idealgas,
- * 3 sph/lj, 4 sph/rhosum, 5 sph/heatconduction, 6 sph/nasgliquid. Null for an unknown kind.
+ * Create a pair style of kind `kind` (a `DmpPairKind`); null for a value that is none.
  */
 struct DmpPair *dmp_pair_new(int kind);
 
+/**
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
+ */
 void dmp_pair_free(struct DmpPair *p);
 
+/**
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
+ */
 bool dmp_pair_settings(struct DmpPair *p, int narg, const char *const *arg, struct DmpError *err);
 
 /**
  * `setflag`: LAMMPS' (ntypes+1)² block, marked for the pairs this line sets.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_pair_coeff(struct DmpPair *p, int ntypes, int narg, const char *const *arg, int *setflag, struct DmpError *err);
 
 /**
  * Checks at `init_style`; `viscosity` holds the instance's `viscosity` commands (null: none).
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_pair_init(struct DmpPair *p, const struct DmpViscosity *viscosity, struct DmpError *err);
 
+/**
+ * The cutoff of types `i`, `j` into `cut`.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
+ */
 bool dmp_pair_init_one(struct DmpPair *p, int i, int j, double *cut, struct DmpError *err);
 
 /**
  * One force evaluation; `cutsq` the style's (ntypes+1)² squared cutoffs as LAMMPS set them,
- * `dimension` 2 or 3, `newton` LAMMPS' newton_pair.
+ * `dimension` 2 or 3, `newton` LAMMPS' newton_pair; `virial` null: none requested.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_pair_compute(struct DmpPair *p, const struct DmpAtoms *atoms, const struct DmpNeighList *list, const double *cutsq, int dimension, int newton, const struct DmpVirial *virial, struct DmpError *err);
 
@@ -193,6 +275,9 @@ bool dmp_pair_compute(struct DmpPair *p, const struct DmpAtoms *atoms, const str
  * Per type (ntypes + 1 rows of 3 doubles in `out`), over this rank's owned atoms: the largest
  * sound speed the style uses, −(the smallest density), the largest μ/ρ of atoms with a
  * viscosity law; −∞ where there are none. For the caller's MPI_MAX and [`dmp_pair_dt_check`].
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_pair_type_stats(struct DmpPair *p, const struct DmpAtoms *atoms, double *out, struct DmpError *err);
 
@@ -200,6 +285,9 @@ bool dmp_pair_type_stats(struct DmpPair *p, const struct DmpAtoms *atoms, double
  * The time-step check at `run` from the global per-type `stats` of [`dmp_pair_type_stats`]:
  * 1 and a message in `warning` when `dt` exceeds a limit of the scene (acoustic, viscous or heat
  * diffusion) and that warning was not given before, 0 when not, -1 and `err` on failure.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 int dmp_pair_dt_check(struct DmpPair *p, int ntypes, const double *stats, double dt, int dimension, struct DmpError *warning, struct DmpError *err);
 
@@ -208,36 +296,54 @@ int dmp_pair_dt_check(struct DmpPair *p, int ntypes, const double *stats, double
  * Over a half list; with `newton` the ghosts' rho then hold sums for their owners (reverse
  * communication with [`dmp_unpack_add`]). Atoms with `mask & frozen != 0` (`fix
  * sph/fullstationary` groups) keep their density.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 int dmp_pair_rho_sum(struct DmpPair *p, const struct DmpAtoms *atoms, const struct DmpNeighList *list, const double *cutsq, int dimension, int newton, int64_t ntimestep, const int *mask, int frozen, struct DmpError *err);
 
 /**
  * Gather `width` values per atom, `src[list[k]*width ..]`, into `buf` (forward communication
- * of a per-atom quantity). Returns the number of doubles packed, -1 on a bad index.
+ * of a per-atom quantity; `src` has `nall` atoms). Returns the number of doubles packed, -1 on
+ * a bad index.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 int dmp_pack(int n, const int *list, const double *src, int width, int nall, double *buf);
 
 /**
- * Scatter `buf` into `dst[first*width .. (first+n)*width]`.
+ * Scatter `buf` into `dst[first*width .. (first+n)*width]` (the ghosts LAMMPS receives into).
+ * Returns the number of doubles written, -1 when `dst` is null with `n` > 0.
+ *
+ * # Safety
+ * The contract at the top of rust/ffi.rs; `dst` has at least (first + n) · width elements.
  */
-void dmp_unpack(int n, int first, const double *buf, int width, double *dst);
+int dmp_unpack(int n, int first, const double *buf, int width, double *dst);
 
 /**
  * Reverse communication of a per-atom quantity: `dst[list[k]*width ..] += buf[k*width ..]`.
  * Returns the number of doubles read, -1 on a bad index (nothing is added past it).
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 int dmp_unpack_add(int n, const int *list, const double *buf, int width, int nall, double *dst);
 
 /**
- * Integrator stages: 0 setup (v_est = v), 1 initial, 2 final (fix sph);
- * 3 half step of E and ρ (fix sph/stationary, both stages); 8 and 9 check the force and
- * rates after a run's setup force evaluation (8 fix sph, 9 fix sph/stationary). Every
- * stage fails, naming the atom, when a value it reads or writes is NaN or infinite.
+ * One stage (a `DmpFixStage`) of `fix sph` or `fix sph/stationary` over the atoms of `a`.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_fix_sph(int stage, const struct DmpIntegrate *a, struct DmpError *err);
 
 /**
- * Per-atom quantity of `compute sph/rho/atom` (0), `sph/e/atom` (1), `sph/t/atom` (2).
+ * Per-atom quantity `which` (a `DmpAtomQuantity`) of `compute sph/rho/atom`, `sph/e/atom`,
+ * `sph/t/atom` for the `nlocal` owned atoms into `out`; 0 outside the group `groupbit`.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_compute_sph_atom(int which, int nlocal, const int *mask, int groupbit, const double *rho, const double *esph, const double *cv, double *out, struct DmpError *err);
 
@@ -245,46 +351,76 @@ bool dmp_compute_sph_atom(int which, int nlocal, const int *mask, int groupbit, 
  * `compute sph/nasg/atom`: pressure and NASG temperature of the `nlocal` owned atoms, written
  * to `out` (nlocal × 2, row-major), with the coefficients of the `sph/nasgliquid` instance `p`;
  * 0 outside the group `groupbit`. `mass`: per-type masses, ntypes + 1 entries.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_compute_nasg_atom(struct DmpPair *p, int nlocal, const int *mask, int groupbit, const int *type_, const double *rho, const double *esph, const double *mass, int ntypes, double *out, struct DmpError *err);
 
 struct DmpViscosity *dmp_viscosity_new(void);
 
+/**
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
+ */
 void dmp_viscosity_free(struct DmpViscosity *v);
 
 /**
  * `viscosity args...`; `ntypes` 0 when no simulation box exists yet.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_viscosity_command(struct DmpViscosity *v, int ntypes, int narg, const char *const *arg, struct DmpError *err);
 
 /**
  * The commands behind the laws as text (one per line) into `buf` (`cap` bytes, NUL-terminated
- * when it fits); returns the text's length without the NUL (write nothing if `cap` is too small).
+ * when it fits); returns the text's length without the NUL (write nothing if `cap` is too
+ * small; 0 for a null `v`, -1 on failure).
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 int dmp_viscosity_text(const struct DmpViscosity *v, char *buf, int cap);
 
 /**
  * Replace the laws with those of `text` (from [`dmp_viscosity_text`], read from a restart file).
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_viscosity_restore(struct DmpViscosity *v, int ntypes, const char *text, struct DmpError *err);
 
 /**
  * `compute sph/viscosity/atom`: μ of the `nlocal` owned atoms into `out`, 0 outside the group
  * `groupbit` or where no law applies (`v` null: no `viscosity` command was given).
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_viscosity_atom(const struct DmpViscosity *v, int ntypes, int nlocal, const int *mask, int groupbit, const int *type_, const double *esph, const double *cv, const int *tag, double *out, struct DmpError *err);
 
 struct DmpBondKV *dmp_bond_kv_new(void);
 
+/**
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
+ */
 void dmp_bond_kv_free(struct DmpBondKV *p);
 
 /**
  * `bond_coeff N K r0 b`; `setflag`: LAMMPS' nbondtypes + 1 flags, marked for the types set.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_bond_kv_coeff(struct DmpBondKV *p, int nbondtypes, int narg, const char *const *arg, int *setflag, struct DmpError *err);
 
 /**
  * Checks at `init_style`; `ghost_velocity` is LAMMPS' `comm->ghost_velocity`.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_bond_kv_init(struct DmpBondKV *p, int ghost_velocity, struct DmpError *err);
 
@@ -292,22 +428,35 @@ bool dmp_bond_kv_init(struct DmpBondKV *p, int ghost_velocity, struct DmpError *
  * The time-step check at `run`: 1 and a message in `warning` when `dt` exceeds the spring's or
  * the dashpot's stability limit; `mass_min` (nbondtypes + 1 entries) the smallest mass of an
  * atom with a bond of each type over all ranks (+inf for none); 0 when within, -1 on failure.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 int dmp_bond_kv_dt_check(struct DmpBondKV *p, int nbondtypes, const double *mass_min, double dt, struct DmpError *warning, struct DmpError *err);
 
 /**
- * The coefficients of bond type `btype` (false, outputs untouched, if it is not set).
+ * The coefficients of bond type `btype` into `k`, `r0`, `b` (false, outputs untouched, if it
+ * is not set or a pointer is null).
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
-bool dmp_bond_kv_coefficients(const struct DmpBondKV *p, int btype, double *k, double *r0, double *b);
+bool dmp_bond_kv_coefficients(struct DmpBondKV *p, int btype, double *k, double *r0, double *b);
 
 /**
  * Set bond types 1..=n from arrays of n entries each (`read_restart`).
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_bond_kv_restore(struct DmpBondKV *p, int n, const double *k, const double *r0, const double *b, struct DmpError *err);
 
 /**
  * One force evaluation over LAMMPS' bond list (`nbondlist` triples i1, i2, type at
  * `bondlist`, i.e. `neighbor->bondlist[0]`); `newton` is LAMMPS' newton_bond.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_bond_kv_compute(struct DmpBondKV *p, const struct DmpBondAtoms *atoms, int nbondlist, const int *bondlist, int newton, const struct DmpBondTally *tally, struct DmpError *err);
 
@@ -315,30 +464,56 @@ bool dmp_bond_kv_compute(struct DmpBondKV *p, const struct DmpBondAtoms *atoms, 
  * LAMMPS' `Bond::single` for bond type `btype` at squared distance `rsq`: the spring energy
  * and `fforce` (force on atom 1 = fforce·Δx). `del` and `dv` (3 doubles each, Δx and Δv of
  * the two atoms) may be null when no atoms are known; the dashpot then does not act.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_bond_kv_single(struct DmpBondKV *p, int btype, double rsq, const double *del, const double *dv, double *energy, double *fforce, struct DmpError *err);
 
 struct DmpHeatGasLiquid *dmp_heatgasliquid_new(void);
 
+/**
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
+ */
 void dmp_heatgasliquid_free(struct DmpHeatGasLiquid *p);
 
 /**
  * `pair_style sph/heatgasliquid args...`; `ntypes` 0 when no simulation box exists yet.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_heatgasliquid_settings(struct DmpHeatGasLiquid *p, int ntypes, int narg, const char *const *arg, struct DmpError *err);
 
 /**
  * `pair_coeff I J h`; `setflag`: LAMMPS' (ntypes+1)² block, marked for the pairs this line sets.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_heatgasliquid_coeff(struct DmpHeatGasLiquid *p, int ntypes, int narg, const char *const *arg, int *setflag, struct DmpError *err);
 
+/**
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
+ */
 bool dmp_heatgasliquid_init(struct DmpHeatGasLiquid *p, struct DmpError *err);
 
+/**
+ * The cutoff of types `i`, `j` into `cut`.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
+ */
 bool dmp_heatgasliquid_init_one(struct DmpHeatGasLiquid *p, int i, int j, double *cut, struct DmpError *err);
 
 /**
  * The smallest density of this rank's owned atoms of each type the style acts on, into
  * `rho_min` (ntypes + 1 entries, +inf where there are none), for the caller's MPI_MIN.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_heatgasliquid_rho_min(struct DmpHeatGasLiquid *p, const struct DmpAtoms *atoms, double *rho_min, struct DmpError *err);
 
@@ -346,12 +521,18 @@ bool dmp_heatgasliquid_rho_min(struct DmpHeatGasLiquid *p, const struct DmpAtoms
  * The time-step check at setup: 1 and a message in `warning` when `dt` exceeds the
  * explicit-diffusion estimate (from the global per-type `rho_min` and the per-type `mass`,
  * ntypes + 1 entries each), 0 when it does not, -1 and `err` on failure.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 int dmp_heatgasliquid_dt_check(struct DmpHeatGasLiquid *p, int ntypes, const double *rho_min, const double *mass, double dt, int dimension, struct DmpError *warning, struct DmpError *err);
 
 /**
  * One evaluation: adds the heat exchange to `desph`; `cutsq` the style's (ntypes+1)² squared
  * cutoffs as LAMMPS set them, `dimension` 2 or 3, `newton` LAMMPS' newton_pair.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_heatgasliquid_compute(struct DmpHeatGasLiquid *p, const struct DmpAtoms *atoms, const struct DmpNeighList *list, const double *cutsq, int dimension, int newton, struct DmpError *err);
 
@@ -360,6 +541,9 @@ bool dmp_heatgasliquid_compute(struct DmpHeatGasLiquid *p, const struct DmpAtoms
  * the law of its phase in the `sph/heatgasliquid` instance `p`, written to `out` (nlocal
  * entries); 0 outside the group `groupbit` and for types in neither phase. `mass`: per-type
  * masses, ntypes + 1 entries.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
 bool dmp_compute_heatgasliquid_t_atom(struct DmpHeatGasLiquid *p, int nlocal, const int *mask, int groupbit, const int *type_, const double *esph, const double *mass, int ntypes, double *out, struct DmpError *err);
 
@@ -379,12 +563,18 @@ extern int dmp_shim_errors_to_stderr(void *lmp);
  * For a LAMMPS instance created without a screen (`-screen none`): give it one that passes
  * `ERROR` lines to stderr and drops the rest, so that an error that ends the process is seen.
  * 1 if installed, 0 if the instance has a screen, -1 on failure.
+ *
+ * # Safety
+ * `lmp` is null or a live `LAMMPS *`.
  */
 int dmp_errors_to_stderr(void *lmp);
 
 /**
  * Interposes `LAMMPS_NS::Input::file()` when preloaded into the stock `lmp` (bin/lmp-dmp):
  * registers every style of the package, then runs the real input loop.
+ *
+ * # Safety
+ * Called by lmp's main() as `Input::file()` on a valid `Input *`.
  */
 void _ZN9LAMMPS_NS5Input4fileEv(void *input);
 
@@ -392,6 +582,9 @@ void _ZN9LAMMPS_NS5Input4fileEv(void *input);
  * Interposes `LAMMPS_NS::LAMMPS::create()` when preloaded: LAMMPS calls it when an instance
  * is constructed and again at `clear`, which rebuilds the style registries; registering after
  * it keeps the styles available across `clear`.
+ *
+ * # Safety
+ * Called by LAMMPS as `LAMMPS::create()` on a valid `LAMMPS *`.
  */
 void _ZN9LAMMPS_NS6LAMMPS6createEv(void *lmp);
 
@@ -399,14 +592,25 @@ void _ZN9LAMMPS_NS6LAMMPS6createEv(void *lmp);
  * Interpose the two constructors of `LAMMPS_NS::Atom` (complete object and base object,
  * `Atom::Atom(LAMMPS*)`) when preloaded: `replicate` builds a new Atom whose registry of atom
  * styles must hold `sph` and `meso` before it re-creates the deck's atom style in it.
+ *
+ * # Safety
+ * Called by LAMMPS as the constructor of the Atom at `atom`, for instance `lmp`.
  */
 void _ZN9LAMMPS_NS4AtomC1EPNS_6LAMMPSE(void *atom, void *lmp);
 
+/**
+ * # Safety
+ * As [`dmp_atom_complete_ctor_interposer`], the base-object constructor.
+ */
 void _ZN9LAMMPS_NS4AtomC2EPNS_6LAMMPSE(void *atom, void *lmp);
 
 /**
  * Make every style of the package available in a LAMMPS instance (a `LAMMPS*`, e.g. the
- * `lmp` handle of Python's `lammps.lammps()`). Returns the number of styles registered.
+ * `lmp` handle of Python's `lammps.lammps()`). Returns the number of styles registered, -1
+ * for a null `lmp`.
+ *
+ * # Safety
+ * `lmp` is null or a live `LAMMPS *`.
  */
 int dmp_register(void *lmp);
 

@@ -1,11 +1,38 @@
 //! The C ABI of lammps-dmp: every `extern "C"` entry and all `unsafe` of the crate.
 //!
 //! The C++ shim (cpp-shim/) calls these once per compute/coeff/pack call with raw views of
-//! LAMMPS' arrays. Each entry turns pointers into slices (a length of 0 is an empty slice
-//! whatever the pointer: a rank with no atoms is normal), runs the safe core under
-//! `catch_unwind` so that a panic never crosses into C++, and reports failure as `false`
-//! plus a message in a `DmpError`, which the shim passes to LAMMPS' `error->all/one`.
-//! Outputs are written only on success.
+//! LAMMPS' arrays. Every entry runs its body through [`entry`], the one boundary: it catches a
+//! panic so that it never crosses into C++, and reports failure (an error, a panic, a null
+//! pointer where one is required) as the entry's failure value (`false`, -1 or null) plus a
+//! message in a `DmpError`, which the shim passes to LAMMPS' `error->all/one`. Outputs are
+//! written only on success. Inside, pointers become references through [`try_ref`] and
+//! [`try_mut`] (null: an error) and slices through [`slice`] and friends (a length of 0 is an
+//! empty slice whatever the pointer: a rank with no atoms is normal).
+//!
+//! Codes that name a choice (the pair style, the integrator stage, the per-atom quantity) are
+//! `#[repr(C)]` enums that cbindgen exports into dmp_core.h (`DmpPairKind`, `DmpFixStage`,
+//! `DmpAtomQuantity`). They cross as the C enum's integer (`c_int`) and are converted with
+//! [`from_c`], which rejects a value no variant has: a Rust enum holding such a value would be
+//! undefined behaviour, and C lets any integer through an enum type (rustls-ffi takes its TLS
+//! versions as `u16` the same way).
+//!
+//! # Safety
+//!
+//! The contract of every `unsafe extern "C"` entry (the C++ shim keeps it; Rust code does not
+//! call the entries):
+//! - a pointer argument, and a pointer member of a struct argument, is null or valid for the
+//!   duration of the call: a struct points to one initialized struct, an output to a writable
+//!   value, an array to at least the number of elements its documentation gives (a null array
+//!   with a nonzero length reads as empty); arrays written by a call do not overlap any other
+//!   array of that call;
+//! - a handle (`DmpPair *`, `DmpViscosity *`, ...) is null or came from its `_new` and was not
+//!   freed, and is used by one thread at a time; `_free` is called once per handle;
+//! - a string is NUL-terminated.
+//!
+//! The entries that only forward into the shim (the plugin entry point and the interposers of
+//! LAMMPS' own functions) run no Rust code that could panic; they are `extern "C-unwind"`,
+//! because on LAMMPS 4 Feb 2025 an `ERROR:` is a C++ exception that travels through them to
+//! lmp's `main()` (a `catch_unwind` there would turn it into an abort).
 
 use std::ffi::{c_char, c_int, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -94,18 +121,55 @@ pub struct DmpIntegrate {
     pub max_move: f64,
 }
 
+/// The stages of `fix sph` and `fix sph/stationary` ([`dmp_fix_sph`]). Every stage fails,
+/// naming the atom, when a value it reads or writes is NaN or infinite.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DmpFixStage {
+    /// fix sph before the setup force evaluation: v_est = v
+    Setup = 0,
+    /// fix sph's first half step
+    Initial = 1,
+    /// fix sph's second half step
+    Final = 2,
+    /// fix sph/stationary, both half steps: E and ρ only
+    StationaryHalf = 3,
+    /// fix sph after a run's setup force evaluation: force and rates are finite
+    CheckMoving = 8,
+    /// fix sph/stationary after a run's setup force evaluation: rates are finite
+    CheckStationary = 9,
+}
+
 /// An SPH pair style instance, owned by its C++ `Pair`.
 pub struct DmpPair(SphPair);
 
 // ---------------------------------------------------------------------------------------
-// boundary helpers
+// the boundary: one wrapper for every entry, checked pointers, checked enums
 
-fn write_error(err: *mut DmpError, msg: &str) {
-    if err.is_null() {
-        return;
-    }
-    // SAFETY: the caller passes a valid DmpError.
-    let buf = unsafe { &mut (*err).text };
+/// The value an entry returns to C when it failed.
+trait Failure {
+    const FAILED: Self;
+}
+
+impl Failure for bool {
+    const FAILED: bool = false;
+}
+
+impl Failure for c_int {
+    const FAILED: c_int = -1;
+}
+
+impl<T> Failure for *mut T {
+    const FAILED: *mut T = std::ptr::null_mut();
+}
+
+/// Write `msg` into `err` (truncated to fit, NUL-terminated); nothing if `err` is null.
+///
+/// # Safety
+/// `err` is null or points to a writable `DmpError`.
+unsafe fn write_error(err: *mut DmpError, msg: &str) {
+    let Some(e) = (unsafe { err.as_mut() }) else { return };
+    let buf = &mut e.text;
     let bytes = msg.as_bytes();
     let n = bytes.len().min(buf.len() - 1);
     for (d, s) in buf.iter_mut().zip(&bytes[..n]) {
@@ -124,81 +188,167 @@ fn panic_text(p: Box<dyn std::any::Any + Send>) -> String {
     }
 }
 
-/// Run `f`, turning an error or a panic into `false` and a message.
-fn guard(err: *mut DmpError, f: impl FnOnce() -> Result<(), UserError>) -> bool {
-    match catch_unwind(AssertUnwindSafe(f)) {
-        Ok(Ok(())) => true,
-        Ok(Err(e)) => {
-            write_error(err, &e.0);
-            false
-        }
-        Err(p) => {
-            write_error(err, &format!("lammps-dmp internal error (Rust panic): {}", panic_text(p)));
-            false
-        }
-    }
+/// The boundary of every entry: runs `body`, turning an error or a panic into a message in
+/// `err` (if not null) and the entry's failure value.
+///
+/// # Safety
+/// `err` as for [`write_error`].
+unsafe fn entry<R: Failure>(err: *mut DmpError, body: impl FnOnce() -> Result<R, UserError>) -> R {
+    let msg = match catch_unwind(AssertUnwindSafe(body)) {
+        Ok(Ok(r)) => return r,
+        Ok(Err(e)) => e.0,
+        Err(p) => format!("lammps-dmp internal error (Rust panic): {}", panic_text(p)),
+    };
+    unsafe { write_error(err, &msg) };
+    R::FAILED
 }
 
-/// The outcome of a check that may warn, as the shim reads it: 1 and the text in `warning`
+/// [`entry`] for a body that reports only success (`true`) or failure (`false`).
+///
+/// # Safety
+/// As [`entry`].
+unsafe fn guard(err: *mut DmpError, body: impl FnOnce() -> Result<(), UserError>) -> bool {
+    unsafe { entry(err, || body().map(|()| true)) }
+}
+
+/// [`entry`] for a check that may warn, as the shim reads it: 1 and the text in `warning`
 /// when `check` gave a warning, 0 when it gave none, -1 and `err` when it failed.
-fn warning_outcome(
+///
+/// # Safety
+/// `err` and `warning` as for [`write_error`].
+unsafe fn warning_outcome(
     err: *mut DmpError,
     warning: *mut DmpError,
     check: impl FnOnce() -> Result<Option<String>, UserError>,
 ) -> c_int {
-    let mut warned = false;
-    let ok = guard(err, || {
-        if let Some(msg) = check()? {
-            write_error(warning, &msg);
-            warned = true;
-        }
-        Ok(())
-    });
-    if !ok {
-        -1
-    } else {
-        warned as c_int
+    unsafe {
+        entry(err, || {
+            Ok(match check()? {
+                Some(msg) => {
+                    write_error(warning, &msg);
+                    1
+                }
+                None => 0,
+            })
+        })
     }
 }
 
+/// The struct behind a pointer argument; `what` names it in the error for null.
+///
+/// # Safety
+/// `p` is null or points to an initialized `T` that outlives `'a` and is not written meanwhile.
+unsafe fn try_ref<'a, T>(p: *const T, what: &str) -> Result<&'a T, UserError> {
+    unsafe { p.as_ref() }.ok_or_else(|| UserError(format!("lammps-dmp internal error: null {what} pointer")))
+}
+
+/// The value behind an output pointer; `what` names it in the error for null.
+///
+/// # Safety
+/// `p` is null or points to a writable `T` that outlives `'a` and is not otherwise accessed meanwhile.
+unsafe fn try_mut<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T, UserError> {
+    unsafe { p.as_mut() }.ok_or_else(|| UserError(format!("lammps-dmp internal error: null {what} pointer")))
+}
+
 /// A slice over `n` elements at `p`; empty when `n` is 0 or `p` is null.
-fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
+///
+/// # Safety
+/// When `p` is not null and `n` > 0, `p` points to `n` initialized elements that outlive `'a`
+/// and are not written meanwhile.
+unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
     if n == 0 || p.is_null() {
         &[]
     } else {
-        // SAFETY: the shim passes arrays of at least n elements that outlive the call.
         unsafe { std::slice::from_raw_parts(p, n) }
     }
 }
 
-fn slice_mut<'a, T>(p: *mut T, n: usize) -> &'a mut [T] {
+/// A mutable slice over `n` elements at `p`; empty when `n` is 0 or `p` is null.
+///
+/// # Safety
+/// As [`slice`], and the elements are not accessed through any other pointer meanwhile.
+unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> &'a mut [T] {
     if n == 0 || p.is_null() {
         &mut []
     } else {
-        // SAFETY: as `slice`, and the arrays are not aliased by other slices of the call.
         unsafe { std::slice::from_raw_parts_mut(p, n) }
     }
 }
 
-fn vec3<'a>(p: *const f64, n: usize) -> &'a [[f64; 3]] {
-    slice(p as *const [f64; 3], n)
+/// `n` vectors of 3 at `p` (LAMMPS' `x[0]` blocks).
+///
+/// # Safety
+/// As [`slice`], for 3 `n` doubles.
+unsafe fn vec3<'a>(p: *const f64, n: usize) -> &'a [[f64; 3]] {
+    unsafe { slice(p as *const [f64; 3], n) }
 }
 
-fn vec3_mut<'a>(p: *mut f64, n: usize) -> &'a mut [[f64; 3]] {
-    slice_mut(p as *mut [f64; 3], n)
+/// # Safety
+/// As [`slice_mut`], for 3 `n` doubles.
+unsafe fn vec3_mut<'a>(p: *mut f64, n: usize) -> &'a mut [[f64; 3]] {
+    unsafe { slice_mut(p as *mut [f64; 3], n) }
 }
 
-fn words<'a>(narg: c_int, arg: *const *const c_char) -> Result<Vec<&'a str>, UserError> {
-    slice(arg, narg.max(0) as usize)
+/// A count from C (negative: none).
+fn count(n: c_int) -> usize {
+    n.max(0) as usize
+}
+
+/// The `narg` argument strings at `arg` (LAMMPS' `char **arg`).
+///
+/// # Safety
+/// `arg` as for [`slice`] with `narg` elements, each null or a NUL-terminated string that outlives `'a`.
+unsafe fn words<'a>(narg: c_int, arg: *const *const c_char) -> Result<Vec<&'a str>, UserError> {
+    unsafe { slice(arg, count(narg)) }
         .iter()
         .map(|&p| {
             if p.is_null() {
                 return Err(UserError("lammps-dmp: null argument".into()));
             }
-            // SAFETY: LAMMPS passes NUL-terminated argument strings.
             unsafe { CStr::from_ptr(p) }.to_str().map_err(|_| UserError("lammps-dmp: argument is not valid UTF-8".into()))
         })
         .collect()
+}
+
+/// A C enum of dmp_core.h that crosses the boundary as its integer.
+trait CEnum: Copy + Sized + 'static {
+    /// every variant
+    const ALL: &'static [Self];
+    /// what the value names in an error
+    const WHAT: &'static str;
+    fn code(self) -> c_int;
+}
+
+macro_rules! c_enum {
+    ($t:ty, $all:expr, $what:literal) => {
+        impl CEnum for $t {
+            const ALL: &'static [Self] = &$all;
+            const WHAT: &'static str = $what;
+            fn code(self) -> c_int {
+                self as c_int
+            }
+        }
+    };
+}
+
+c_enum!(PairKind, PairKind::ALL, "pair kind");
+c_enum!(AtomQuantity, AtomQuantity::ALL, "per-atom quantity");
+c_enum!(
+    DmpFixStage,
+    [
+        DmpFixStage::Setup,
+        DmpFixStage::Initial,
+        DmpFixStage::Final,
+        DmpFixStage::StationaryHalf,
+        DmpFixStage::CheckMoving,
+        DmpFixStage::CheckStationary
+    ],
+    "integrator stage"
+);
+
+/// The enum value C passed as `v`, or an error for a value no variant has.
+fn from_c<E: CEnum>(v: c_int) -> Result<E, UserError> {
+    E::ALL.iter().copied().find(|e| e.code() == v).ok_or_else(|| UserError(format!("lammps-dmp: unknown {} {v}", E::WHAT)))
 }
 
 struct RawList<'a> {
@@ -218,32 +368,57 @@ impl NeighborList for RawList<'_> {
         i
     }
     fn neighbors(&self, i: usize) -> &[i32] {
-        // SAFETY: numneigh/firstneigh are indexed by the atoms of ilist, checked < nall.
+        // SAFETY: raw_list's contract: numneigh/firstneigh, not null (checked there), are
+        // indexed by the atoms of ilist, checked < nall by `atom`.
         unsafe {
             let n = *self.numneigh.add(i);
-            slice(*self.firstneigh.add(i), n.max(0) as usize)
+            slice(*self.firstneigh.add(i), count(n))
         }
     }
 }
 
-fn raw_list<'a>(l: &'a DmpNeighList, nall: usize) -> RawList<'a> {
-    let ilist = slice(l.ilist, l.inum.max(0) as usize);
-    RawList { ilist, numneigh: l.numneigh, firstneigh: l.firstneigh, nall }
+/// A neighbour list for the loops over `nall` atoms.
+///
+/// # Safety
+/// `l`'s arrays are LAMMPS' of a list over `nall` atoms: `ilist` of `inum` entries,
+/// `numneigh` and `firstneigh` indexed by atom, `firstneigh[i]` of `numneigh[i]` entries.
+unsafe fn raw_list<'a>(l: &'a DmpNeighList, nall: usize) -> Result<RawList<'a>, UserError> {
+    let ilist = unsafe { slice(l.ilist, count(l.inum)) };
+    if !ilist.is_empty() && (l.numneigh.is_null() || l.firstneigh.is_null()) {
+        return Err(UserError("lammps-dmp internal error: neighbour list without numneigh or firstneigh".into()));
+    }
+    Ok(RawList { ilist, numneigh: l.numneigh, firstneigh: l.firstneigh, nall })
 }
 
-fn particles<'a>(a: &'a DmpAtoms) -> Particles<'a> {
-    let nall = a.nall.max(0) as usize;
-    Particles {
-        nlocal: a.nlocal.max(0) as usize,
-        x: vec3(a.x, nall),
-        v: vec3(a.vest, nall),
-        rho: slice(a.rho, nall),
-        esph: slice(a.esph, nall),
-        cv: slice(a.cv, nall),
-        typ: slice(a.type_, nall),
-        tag: slice(a.tag, nall),
-        mass: slice(a.mass, a.ntypes.max(0) as usize + 1),
+/// The read-only per-atom view of `a`.
+///
+/// # Safety
+/// `a`'s arrays as its documentation gives them, not written during `'a` except through the
+/// [`Rates`] of the same call (f, drho, desph, which this view does not read).
+unsafe fn particles<'a>(a: &'a DmpAtoms) -> Particles<'a> {
+    let nall = count(a.nall);
+    unsafe {
+        Particles {
+            nlocal: count(a.nlocal),
+            x: vec3(a.x, nall),
+            v: vec3(a.vest, nall),
+            rho: slice(a.rho, nall),
+            esph: slice(a.esph, nall),
+            cv: slice(a.cv, nall),
+            typ: slice(a.type_, nall),
+            tag: slice(a.tag, nall),
+            mass: slice(a.mass, count(a.ntypes) + 1),
+        }
     }
+}
+
+/// The squared cutoffs of `ntypes` types, LAMMPS' (ntypes+1)² block.
+///
+/// # Safety
+/// As [`slice`].
+unsafe fn cutsq_of<'a>(cutsq: *const f64, ntypes: c_int) -> &'a [f64] {
+    let n1 = count(ntypes) + 1;
+    unsafe { slice(cutsq, n1 * n1) }
 }
 
 /// A style object for the C++ object that owns it (an opaque handle in C).
@@ -252,52 +427,79 @@ fn new_handle<T>(object: T) -> *mut T {
 }
 
 /// The object behind a handle from [`new_handle`]; `what` names it in the error for null.
-fn handle<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T, UserError> {
-    if p.is_null() {
-        return Err(UserError(format!("lammps-dmp: {what} used before it was created")));
-    }
-    // SAFETY: p came from new_handle and is owned, and used one call at a time, by one C++ object.
-    Ok(unsafe { &mut *p })
+///
+/// # Safety
+/// `p` is null or came from [`new_handle`], was not freed, and is used by one call at a time.
+unsafe fn handle<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T, UserError> {
+    unsafe { p.as_mut() }.ok_or_else(|| UserError(format!("lammps-dmp: {what} used before it was created")))
 }
 
 /// Free a handle from [`new_handle`] (null is a no-op).
-fn free_handle<T>(p: *mut T) {
+///
+/// # Safety
+/// `p` is null or came from [`new_handle`] and is freed once.
+unsafe fn free_handle<T>(p: *mut T) {
     if !p.is_null() {
-        // SAFETY: p came from new_handle and is freed once, by its owner.
         drop(unsafe { Box::from_raw(p) });
     }
 }
 
-fn pair_ref<'a>(p: *mut DmpPair) -> Result<&'a mut SphPair, UserError> {
-    handle(p, "pair style").map(|h| &mut h.0)
+/// # Safety
+/// As [`handle`].
+unsafe fn pair_ref<'a>(p: *mut DmpPair) -> Result<&'a mut SphPair, UserError> {
+    unsafe { handle(p, "pair style") }.map(|h| &mut h.0)
+}
+
+/// Where the pair virial goes: the global 6 components and the nall × 6 per-atom block, each if requested.
+///
+/// # Safety
+/// `v` as for [`try_ref`], its members as their documentation gives them.
+unsafe fn virial_request<'a>(v: *const DmpVirial, nall: usize) -> VirialRequest<'a> {
+    let mut req = VirialRequest::default();
+    if let Some(v) = unsafe { v.as_ref() } {
+        req.global = unsafe { (v.global as *mut [f64; 6]).as_mut() };
+        if !v.per_atom.is_null() {
+            req.per_atom = Some(unsafe { slice_mut(v.per_atom as *mut [f64; 6], nall) });
+        }
+    }
+    req
 }
 
 // ---------------------------------------------------------------------------------------
 // SPH pair styles
 
-/// Create a pair style: kind 0 sph/taitwater, 1 sph/taitwater/morris, 2 sph/idealgas,
-/// 3 sph/lj, 4 sph/rhosum, 5 sph/heatconduction, 6 sph/nasgliquid. Null for an unknown kind.
+/// Create a pair style of kind `kind` (a `DmpPairKind`); null for a value that is none.
 #[no_mangle]
 pub extern "C" fn dmp_pair_new(kind: c_int) -> *mut DmpPair {
-    let Some(&k) = usize::try_from(kind).ok().and_then(|k| PairKind::ALL.get(k)) else {
-        return std::ptr::null_mut();
+    // SAFETY: no error pointer
+    unsafe { entry(std::ptr::null_mut(), || Ok(new_handle(DmpPair(SphPair::new(from_c(kind)?))))) }
+}
+
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_free(p: *mut DmpPair) {
+    unsafe {
+        guard(std::ptr::null_mut(), || {
+            free_handle(p);
+            Ok(())
+        })
     };
-    new_handle(DmpPair(SphPair::new(k)))
 }
 
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_pair_free(p: *mut DmpPair) {
-    free_handle(p)
-}
-
-#[no_mangle]
-pub extern "C" fn dmp_pair_settings(p: *mut DmpPair, narg: c_int, arg: *const *const c_char, err: *mut DmpError) -> bool {
-    guard(err, || pair_ref(p)?.settings(&words(narg, arg)?))
+pub unsafe extern "C" fn dmp_pair_settings(p: *mut DmpPair, narg: c_int, arg: *const *const c_char, err: *mut DmpError) -> bool {
+    unsafe { guard(err, || pair_ref(p)?.settings(&words(narg, arg)?)) }
 }
 
 /// `setflag`: LAMMPS' (ntypes+1)² block, marked for the pairs this line sets.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_pair_coeff(
+pub unsafe extern "C" fn dmp_pair_coeff(
     p: *mut DmpPair,
     ntypes: c_int,
     narg: c_int,
@@ -305,37 +507,51 @@ pub extern "C" fn dmp_pair_coeff(
     setflag: *mut c_int,
     err: *mut DmpError,
 ) -> bool {
-    guard(err, || {
-        let n = ntypes.max(0) as usize;
-        let flags = slice_mut(setflag, (n + 1) * (n + 1));
-        pair_ref(p)?.coeff(n, &words(narg, arg)?, flags)
-    })
+    unsafe {
+        guard(err, || {
+            let n = count(ntypes);
+            let flags = slice_mut(setflag, (n + 1) * (n + 1));
+            pair_ref(p)?.coeff(n, &words(narg, arg)?, flags)
+        })
+    }
 }
 
 /// Checks at `init_style`; `viscosity` holds the instance's `viscosity` commands (null: none).
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_pair_init(p: *mut DmpPair, viscosity: *const DmpViscosity, err: *mut DmpError) -> bool {
-    guard(err, || {
-        // SAFETY: null or a live handle from dmp_viscosity_new, not mutated during this call.
-        let rules = unsafe { viscosity.as_ref() }.map(|v| &v.0);
-        pair_ref(p)?.init(rules)
-    })
+pub unsafe extern "C" fn dmp_pair_init(p: *mut DmpPair, viscosity: *const DmpViscosity, err: *mut DmpError) -> bool {
+    unsafe {
+        guard(err, || {
+            let rules = viscosity.as_ref().map(|v| &v.0);
+            pair_ref(p)?.init(rules)
+        })
+    }
 }
 
+/// The cutoff of types `i`, `j` into `cut`.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_pair_init_one(p: *mut DmpPair, i: c_int, j: c_int, cut: *mut f64, err: *mut DmpError) -> bool {
-    guard(err, || {
-        let c = pair_ref(p)?.init_one(i.max(0) as usize, j.max(0) as usize)?;
-        // SAFETY: cut points to one double of the caller's.
-        unsafe { *cut = c };
-        Ok(())
-    })
+pub unsafe extern "C" fn dmp_pair_init_one(p: *mut DmpPair, i: c_int, j: c_int, cut: *mut f64, err: *mut DmpError) -> bool {
+    unsafe {
+        guard(err, || {
+            let out = try_mut(cut, "cut")?;
+            *out = pair_ref(p)?.init_one(count(i), count(j))?;
+            Ok(())
+        })
+    }
 }
 
 /// One force evaluation; `cutsq` the style's (ntypes+1)² squared cutoffs as LAMMPS set them,
-/// `dimension` 2 or 3, `newton` LAMMPS' newton_pair.
+/// `dimension` 2 or 3, `newton` LAMMPS' newton_pair; `virial` null: none requested.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_pair_compute(
+pub unsafe extern "C" fn dmp_pair_compute(
     p: *mut DmpPair,
     atoms: *const DmpAtoms,
     list: *const DmpNeighList,
@@ -345,51 +561,47 @@ pub extern "C" fn dmp_pair_compute(
     virial: *const DmpVirial,
     err: *mut DmpError,
 ) -> bool {
-    guard(err, || {
-        let pair = pair_ref(p)?;
-        // SAFETY: the shim passes valid structs for the duration of the call.
-        let (a, l) = unsafe { (&*atoms, &*list) };
-        let nall = a.nall.max(0) as usize;
-        let parts = particles(a);
-        let mut out = Rates { f: vec3_mut(a.f, nall), drho: slice_mut(a.drho, nall), desph: slice_mut(a.desph, nall) };
-        let mut req = VirialRequest::default();
-        if !virial.is_null() {
-            // SAFETY: as above.
-            let v = unsafe { &*virial };
-            if !v.global.is_null() {
-                // SAFETY: global points to 6 doubles.
-                req.global = Some(unsafe { &mut *(v.global as *mut [f64; 6]) });
-            }
-            if !v.per_atom.is_null() {
-                req.per_atom = Some(slice_mut(v.per_atom as *mut [f64; 6], nall));
-            }
-        }
-        let n1 = a.ntypes.max(0) as usize + 1;
-        let cutsq = slice(cutsq, n1 * n1);
-        pair.compute(&parts, &mut out, &raw_list(l, nall), cutsq, dimension == 3, newton != 0, req)
-    })
+    unsafe {
+        guard(err, || {
+            let pair = pair_ref(p)?;
+            let (a, l) = (try_ref(atoms, "atoms")?, try_ref(list, "neighbour list")?);
+            let nall = count(a.nall);
+            let parts = particles(a);
+            let mut out = Rates { f: vec3_mut(a.f, nall), drho: slice_mut(a.drho, nall), desph: slice_mut(a.desph, nall) };
+            let req = virial_request(virial, nall);
+            let cutsq = cutsq_of(cutsq, a.ntypes);
+            pair.compute(&parts, &mut out, &raw_list(l, nall)?, cutsq, dimension == 3, newton != 0, req)
+        })
+    }
 }
 
 /// Per type (ntypes + 1 rows of 3 doubles in `out`), over this rank's owned atoms: the largest
 /// sound speed the style uses, −(the smallest density), the largest μ/ρ of atoms with a
 /// viscosity law; −∞ where there are none. For the caller's MPI_MAX and [`dmp_pair_dt_check`].
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_pair_type_stats(p: *mut DmpPair, atoms: *const DmpAtoms, out: *mut f64, err: *mut DmpError) -> bool {
-    guard(err, || {
-        let pair = pair_ref(p)?;
-        // SAFETY: the shim passes a valid struct for the duration of the call.
-        let a = unsafe { &*atoms };
-        let out = slice_mut(out as *mut [f64; 3], a.ntypes.max(0) as usize + 1);
-        pair.local_type_stats(&particles(a), out);
-        Ok(())
-    })
+pub unsafe extern "C" fn dmp_pair_type_stats(p: *mut DmpPair, atoms: *const DmpAtoms, out: *mut f64, err: *mut DmpError) -> bool {
+    unsafe {
+        guard(err, || {
+            let pair = pair_ref(p)?;
+            let a = try_ref(atoms, "atoms")?;
+            let out = slice_mut(out as *mut [f64; 3], count(a.ntypes) + 1);
+            pair.local_type_stats(&particles(a), out);
+            Ok(())
+        })
+    }
 }
 
 /// The time-step check at `run` from the global per-type `stats` of [`dmp_pair_type_stats`]:
 /// 1 and a message in `warning` when `dt` exceeds a limit of the scene (acoustic, viscous or heat
 /// diffusion) and that warning was not given before, 0 when not, -1 and `err` on failure.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_pair_dt_check(
+pub unsafe extern "C" fn dmp_pair_dt_check(
     p: *mut DmpPair,
     ntypes: c_int,
     stats: *const f64,
@@ -398,20 +610,24 @@ pub extern "C" fn dmp_pair_dt_check(
     warning: *mut DmpError,
     err: *mut DmpError,
 ) -> c_int {
-    warning_outcome(err, warning, || {
-        let pair = pair_ref(p)?;
-        let stats = slice(stats as *const [f64; 3], ntypes.max(0) as usize + 1);
-        Ok(pair.dt_check(stats, dt, dimension == 3))
-    })
+    unsafe {
+        warning_outcome(err, warning, || {
+            let pair = pair_ref(p)?;
+            let stats = slice(stats as *const [f64; 3], count(ntypes) + 1);
+            Ok(pair.dt_check(stats, dt, dimension == 3))
+        })
+    }
 }
 
 /// `sph/rhosum`: 1 if the density of the owned atoms was recomputed, 0 if not, -1 on error.
 /// Over a half list; with `newton` the ghosts' rho then hold sums for their owners (reverse
 /// communication with [`dmp_unpack_add`]). Atoms with `mask & frozen != 0` (`fix
 /// sph/fullstationary` groups) keep their density.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-#[allow(clippy::too_many_arguments)]
-pub extern "C" fn dmp_pair_rho_sum(
+pub unsafe extern "C" fn dmp_pair_rho_sum(
     p: *mut DmpPair,
     atoms: *const DmpAtoms,
     list: *const DmpNeighList,
@@ -423,70 +639,91 @@ pub extern "C" fn dmp_pair_rho_sum(
     frozen: c_int,
     err: *mut DmpError,
 ) -> c_int {
-    let mut did = false;
-    let ok = guard(err, || {
-        let pair = pair_ref(p)?;
-        // SAFETY: the shim passes valid structs for the duration of the call.
-        let (a, l) = unsafe { (&*atoms, &*list) };
-        let nall = a.nall.max(0) as usize;
-        let x = vec3(a.x, nall);
-        let typ = slice(a.type_, nall);
-        let mass = slice(a.mass, a.ntypes.max(0) as usize + 1);
-        let rho = slice_mut(a.rho, nall);
-        let n1 = a.ntypes.max(0) as usize + 1;
-        let cutsq = slice(cutsq, n1 * n1);
-        let keep = if frozen != 0 { Some((slice(mask, nall), frozen)) } else { None };
-        let local = (a.nlocal.clamp(0, a.nall.max(0)) as usize, newton != 0);
-        did = pair.rho_sum(x, typ, mass, rho, &raw_list(l, nall), cutsq, dimension == 3, local, ntimestep, keep)?;
-        Ok(())
-    });
-    if !ok {
-        -1
-    } else {
-        did as c_int
+    unsafe {
+        entry(err, || {
+            let pair = pair_ref(p)?;
+            let (a, l) = (try_ref(atoms, "atoms")?, try_ref(list, "neighbour list")?);
+            let nall = count(a.nall);
+            let x = vec3(a.x, nall);
+            let typ = slice(a.type_, nall);
+            let mass = slice(a.mass, count(a.ntypes) + 1);
+            let rho = slice_mut(a.rho, nall);
+            let cutsq = cutsq_of(cutsq, a.ntypes);
+            let keep = if frozen != 0 { Some((slice(mask, nall), frozen)) } else { None };
+            let local = (a.nlocal.clamp(0, a.nall.max(0)) as usize, newton != 0);
+            let list = raw_list(l, nall)?;
+            let did = pair.rho_sum(x, typ, mass, rho, &list, cutsq, dimension == 3, local, ntimestep, keep)?;
+            Ok(did as c_int)
+        })
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// communication of per-atom quantities
 
 /// Gather `width` values per atom, `src[list[k]*width ..]`, into `buf` (forward communication
-/// of a per-atom quantity). Returns the number of doubles packed, -1 on a bad index.
+/// of a per-atom quantity; `src` has `nall` atoms). Returns the number of doubles packed, -1 on
+/// a bad index.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_pack(n: c_int, list: *const c_int, src: *const f64, width: c_int, nall: c_int, buf: *mut f64) -> c_int {
-    let w = width.max(0) as usize;
-    let idx = slice(list, n.max(0) as usize);
-    let src = slice(src, nall.max(0) as usize * w);
-    let out = slice_mut(buf, idx.len() * w);
-    let ok = catch_unwind(AssertUnwindSafe(|| {
-        for (o, &i) in out.chunks_exact_mut(w.max(1)).zip(idx) {
-            let i = i as usize * w;
-            o.copy_from_slice(&src[i..i + w]);
-        }
-    }));
-    if ok.is_ok() {
-        (idx.len() * w) as c_int
-    } else {
-        -1
+pub unsafe extern "C" fn dmp_pack(
+    n: c_int,
+    list: *const c_int,
+    src: *const f64,
+    width: c_int,
+    nall: c_int,
+    buf: *mut f64,
+) -> c_int {
+    unsafe {
+        entry(std::ptr::null_mut(), || {
+            let w = count(width);
+            let idx = slice(list, count(n));
+            let src = slice(src, count(nall) * w);
+            let out = slice_mut(buf, idx.len() * w);
+            for (o, &i) in out.chunks_exact_mut(w.max(1)).zip(idx) {
+                let Some(s) = (i as usize).checked_mul(w).and_then(|k| src.get(k..k + w)) else {
+                    return Err(UserError(format!("lammps-dmp: pack of atom index {i} out of range")));
+                };
+                o.copy_from_slice(s);
+            }
+            Ok((idx.len() * w) as c_int)
+        })
     }
 }
 
-/// Scatter `buf` into `dst[first*width .. (first+n)*width]`.
+/// Scatter `buf` into `dst[first*width .. (first+n)*width]` (the ghosts LAMMPS receives into).
+/// Returns the number of doubles written, -1 when `dst` is null with `n` > 0.
+///
+/// # Safety
+/// The contract at the top of rust/ffi.rs; `dst` has at least (first + n) · width elements.
 #[no_mangle]
-pub extern "C" fn dmp_unpack(n: c_int, first: c_int, buf: *const f64, width: c_int, dst: *mut f64) {
-    let w = width.max(0) as usize;
-    let n = n.max(0) as usize * w;
-    let first = first.max(0) as usize * w;
-    let src = slice(buf, n);
-    if n == 0 || dst.is_null() || src.len() != n {
-        return;
+pub unsafe extern "C" fn dmp_unpack(n: c_int, first: c_int, buf: *const f64, width: c_int, dst: *mut f64) -> c_int {
+    unsafe {
+        entry(std::ptr::null_mut(), || {
+            let w = count(width);
+            let n = count(n) * w;
+            let src = slice(buf, n);
+            if n == 0 {
+                return Ok(0);
+            }
+            if dst.is_null() || src.len() != n {
+                return Err(UserError("lammps-dmp internal error: unpack into a null array".into()));
+            }
+            slice_mut(dst.add(count(first) * w), n).copy_from_slice(src);
+            Ok(n as c_int)
+        })
     }
-    // SAFETY: dst has at least (first + n) * width elements (LAMMPS' ghost range).
-    let out = unsafe { std::slice::from_raw_parts_mut(dst.add(first), n) };
-    out.copy_from_slice(src);
 }
 
 /// Reverse communication of a per-atom quantity: `dst[list[k]*width ..] += buf[k*width ..]`.
 /// Returns the number of doubles read, -1 on a bad index (nothing is added past it).
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_unpack_add(
+pub unsafe extern "C" fn dmp_unpack_add(
     n: c_int,
     list: *const c_int,
     buf: *const f64,
@@ -494,84 +731,101 @@ pub extern "C" fn dmp_unpack_add(
     nall: c_int,
     dst: *mut f64,
 ) -> c_int {
-    let w = width.max(0) as usize;
-    let idx = slice(list, n.max(0) as usize);
-    let src = slice(buf, idx.len() * w);
-    let dst = slice_mut(dst, nall.max(0) as usize * w);
-    for (s, &i) in src.chunks_exact(w.max(1)).zip(idx) {
-        let Some(d) = (i as usize).checked_mul(w).and_then(|k| dst.get_mut(k..k + w)) else {
-            return -1;
-        };
-        for (d, s) in d.iter_mut().zip(s) {
-            *d += s;
-        }
+    unsafe {
+        entry(std::ptr::null_mut(), || {
+            let w = count(width);
+            let idx = slice(list, count(n));
+            let src = slice(buf, idx.len() * w);
+            let dst = slice_mut(dst, count(nall) * w);
+            for (s, &i) in src.chunks_exact(w.max(1)).zip(idx) {
+                let Some(d) = (i as usize).checked_mul(w).and_then(|k| dst.get_mut(k..k + w)) else {
+                    return Err(UserError(format!("lammps-dmp: reverse communication to atom index {i} out of range")));
+                };
+                for (d, s) in d.iter_mut().zip(s) {
+                    *d += s;
+                }
+            }
+            Ok((idx.len() * w) as c_int)
+        })
     }
-    (idx.len() * w) as c_int
 }
 
 // ---------------------------------------------------------------------------------------
 // fix sph, fix sph/stationary, compute sph/*/atom
 
-fn sph_atoms<'a>(a: &'a DmpIntegrate) -> SphAtoms<'a> {
-    let n = a.nlocal.max(0) as usize;
-    SphAtoms {
-        mask: slice(a.mask, n),
-        x: vec3_mut(a.x, n),
-        v: vec3_mut(a.v, n),
-        f: vec3(a.f, n),
-        vest: vec3_mut(a.vest, n),
-        rho: slice_mut(a.rho, n),
-        drho: slice(a.drho, n),
-        esph: slice_mut(a.esph, n),
-        desph: slice(a.desph, n),
-        typ: slice(a.type_, n),
-        mass: slice(a.mass, a.ntypes.max(0) as usize + 1),
-        rmass: slice(a.rmass, n),
+/// The integrators' view of `a`'s owned atoms.
+///
+/// # Safety
+/// `a`'s arrays as its documentation gives them, for `nlocal` atoms.
+unsafe fn sph_atoms<'a>(a: &'a DmpIntegrate) -> SphAtoms<'a> {
+    let n = count(a.nlocal);
+    unsafe {
+        SphAtoms {
+            mask: slice(a.mask, n),
+            x: vec3_mut(a.x, n),
+            v: vec3_mut(a.v, n),
+            f: vec3(a.f, n),
+            vest: vec3_mut(a.vest, n),
+            rho: slice_mut(a.rho, n),
+            drho: slice(a.drho, n),
+            esph: slice_mut(a.esph, n),
+            desph: slice(a.desph, n),
+            typ: slice(a.type_, n),
+            mass: slice(a.mass, count(a.ntypes) + 1),
+            rmass: slice(a.rmass, n),
+        }
     }
 }
 
-/// Integrator stages: 0 setup (v_est = v), 1 initial, 2 final (fix sph);
-/// 3 half step of E and ρ (fix sph/stationary, both stages); 8 and 9 check the force and
-/// rates after a run's setup force evaluation (8 fix sph, 9 fix sph/stationary). Every
-/// stage fails, naming the atom, when a value it reads or writes is NaN or infinite.
+/// One stage (a `DmpFixStage`) of `fix sph` or `fix sph/stationary` over the atoms of `a`.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_fix_sph(stage: c_int, a: *const DmpIntegrate, err: *mut DmpError) -> bool {
-    guard(err, || {
-        // SAFETY: the shim passes a valid struct for the duration of the call.
-        let a = unsafe { &*a };
-        let mut atoms = sph_atoms(a);
-        let s = Step { dtf: a.dtf, dtv: a.dtv, dth: a.dth };
-        let scan = match stage {
-            0 => integrate::sph_setup(&mut atoms, a.groupbit),
-            1 => {
-                integrate::sph_initial(&mut atoms, a.groupbit, s);
-                Ok(())
-            }
-            2 => {
-                let limit = if a.max_move > 0.0 { a.max_move } else { f64::INFINITY };
-                return integrate::sph_final(&mut atoms, a.groupbit, s, limit).map_err(|fault| match fault {
-                    FinalFault::NonFinite(bad) => non_finite_error(a, stage, bad),
-                    FinalFault::Runaway(r) => runaway_error(a, r),
-                });
-            }
-            3 => integrate::stationary_half(&mut atoms, a.groupbit, s),
-            8 | 9 => {
-                integrate::check_rates(&atoms, a.groupbit, stage == 8).map_err(|bad| non_finite_error(a, stage, bad))?;
-                let limit = if stage == 8 && a.max_move > 0.0 { a.max_move } else { f64::INFINITY };
-                return match integrate::setup_runaway(&atoms, a.groupbit, s, limit) {
-                    Some(r) => Err(runaway_error(a, r)),
-                    None => Ok(()),
-                };
-            }
-            _ => return Err(UserError(format!("lammps-dmp: unknown integrator stage {stage}"))),
-        };
-        scan.map_err(|bad| non_finite_error(a, stage, bad))
-    })
+pub unsafe extern "C" fn dmp_fix_sph(stage: c_int, a: *const DmpIntegrate, err: *mut DmpError) -> bool {
+    unsafe {
+        guard(err, || {
+            let stage: DmpFixStage = from_c(stage)?;
+            let a = try_ref(a, "integrator view")?;
+            let tags = slice(a.tag, count(a.nlocal));
+            let mut atoms = sph_atoms(a);
+            let s = Step { dtf: a.dtf, dtv: a.dtv, dth: a.dth };
+            let scan = match stage {
+                DmpFixStage::Setup => integrate::sph_setup(&mut atoms, a.groupbit),
+                DmpFixStage::Initial => {
+                    integrate::sph_initial(&mut atoms, a.groupbit, s);
+                    Ok(())
+                }
+                DmpFixStage::Final => {
+                    let limit = if a.max_move > 0.0 { a.max_move } else { f64::INFINITY };
+                    return integrate::sph_final(&mut atoms, a.groupbit, s, limit).map_err(|fault| match fault {
+                        FinalFault::NonFinite(bad) => non_finite_error(a, tags, stage, bad),
+                        FinalFault::Runaway(r) => runaway_error(a, tags, r),
+                    });
+                }
+                DmpFixStage::StationaryHalf => integrate::stationary_half(&mut atoms, a.groupbit, s),
+                DmpFixStage::CheckMoving | DmpFixStage::CheckStationary => {
+                    let moving = stage == DmpFixStage::CheckMoving;
+                    integrate::check_rates(&atoms, a.groupbit, moving).map_err(|bad| non_finite_error(a, tags, stage, bad))?;
+                    let limit = if moving && a.max_move > 0.0 { a.max_move } else { f64::INFINITY };
+                    return match integrate::setup_runaway(&atoms, a.groupbit, s, limit) {
+                        Some(r) => Err(runaway_error(a, tags, r)),
+                        None => Ok(()),
+                    };
+                }
+            };
+            scan.map_err(|bad| non_finite_error(a, tags, stage, bad))
+        })
+    }
 }
 
-/// Per-atom quantity of `compute sph/rho/atom` (0), `sph/e/atom` (1), `sph/t/atom` (2).
+/// Per-atom quantity `which` (a `DmpAtomQuantity`) of `compute sph/rho/atom`, `sph/e/atom`,
+/// `sph/t/atom` for the `nlocal` owned atoms into `out`; 0 outside the group `groupbit`.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_compute_sph_atom(
+pub unsafe extern "C" fn dmp_compute_sph_atom(
     which: c_int,
     nlocal: c_int,
     mask: *const c_int,
@@ -582,34 +836,34 @@ pub extern "C" fn dmp_compute_sph_atom(
     out: *mut f64,
     err: *mut DmpError,
 ) -> bool {
-    guard(err, || {
-        let n = nlocal.max(0) as usize;
-        let q = match which {
-            0 => AtomQuantity::Density,
-            1 => AtomQuantity::Energy,
-            2 => AtomQuantity::Temperature,
-            _ => return Err(UserError(format!("lammps-dmp: unknown per-atom quantity {which}"))),
-        };
-        let (rho, esph, cv) = (slice(rho, n), slice(esph, n), slice(cv, n));
-        let missing = |s: &[f64]| n > 0 && s.is_empty();
-        let absent = match q {
-            AtomQuantity::Density => missing(rho),
-            AtomQuantity::Energy => missing(esph),
-            AtomQuantity::Temperature => missing(esph) || missing(cv),
-        };
-        if absent {
-            return Err(UserError("lammps-dmp: the atom style lacks the SPH per-atom arrays".into()));
-        }
-        integrate::atom_quantity(q, slice(mask, n), groupbit, rho, esph, cv, slice_mut(out, n));
-        Ok(())
-    })
+    unsafe {
+        guard(err, || {
+            let n = count(nlocal);
+            let q: AtomQuantity = from_c(which)?;
+            let (rho, esph, cv) = (slice(rho, n), slice(esph, n), slice(cv, n));
+            let missing = |s: &[f64]| n > 0 && s.is_empty();
+            let absent = match q {
+                AtomQuantity::Density => missing(rho),
+                AtomQuantity::Energy => missing(esph),
+                AtomQuantity::Temperature => missing(esph) || missing(cv),
+            };
+            if absent {
+                return Err(UserError("lammps-dmp: the atom style lacks the SPH per-atom arrays".into()));
+            }
+            integrate::atom_quantity(q, slice(mask, n), groupbit, rho, esph, cv, slice_mut(out, n));
+            Ok(())
+        })
+    }
 }
 
 /// `compute sph/nasg/atom`: pressure and NASG temperature of the `nlocal` owned atoms, written
 /// to `out` (nlocal × 2, row-major), with the coefficients of the `sph/nasgliquid` instance `p`;
 /// 0 outside the group `groupbit`. `mass`: per-type masses, ntypes + 1 entries.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_compute_nasg_atom(
+pub unsafe extern "C" fn dmp_compute_nasg_atom(
     p: *mut DmpPair,
     nlocal: c_int,
     mask: *const c_int,
@@ -622,17 +876,19 @@ pub extern "C" fn dmp_compute_nasg_atom(
     out: *mut f64,
     err: *mut DmpError,
 ) -> bool {
-    guard(err, || {
-        let pair = pair_ref(p)?;
-        let n = nlocal.max(0) as usize;
-        let (rho, esph) = (slice(rho, n), slice(esph, n));
-        if n > 0 && (rho.is_empty() || esph.is_empty()) {
-            return Err(UserError("lammps-dmp: the atom style lacks the SPH per-atom arrays".into()));
-        }
-        let mass = slice(mass, ntypes.max(0) as usize + 1);
-        let out = slice_mut(out as *mut [f64; 2], n);
-        pair.nasg_atom_values(slice(mask, n), groupbit, slice(type_, n), rho, esph, mass, out)
-    })
+    unsafe {
+        guard(err, || {
+            let pair = pair_ref(p)?;
+            let n = count(nlocal);
+            let (rho, esph) = (slice(rho, n), slice(esph, n));
+            if n > 0 && (rho.is_empty() || esph.is_empty()) {
+                return Err(UserError("lammps-dmp: the atom style lacks the SPH per-atom arrays".into()));
+            }
+            let mass = slice(mass, count(ntypes) + 1);
+            let out = slice_mut(out as *mut [f64; 2], n);
+            pair.nasg_atom_values(slice(mask, n), groupbit, slice(type_, n), rho, esph, mass, out)
+        })
+    }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -643,65 +899,97 @@ pub struct DmpViscosity(ViscosityRules);
 
 #[no_mangle]
 pub extern "C" fn dmp_viscosity_new() -> *mut DmpViscosity {
-    new_handle(DmpViscosity(ViscosityRules::new()))
+    // SAFETY: no error pointer
+    unsafe { entry(std::ptr::null_mut(), || Ok(new_handle(DmpViscosity(ViscosityRules::new())))) }
 }
 
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_viscosity_free(v: *mut DmpViscosity) {
-    free_handle(v)
+pub unsafe extern "C" fn dmp_viscosity_free(v: *mut DmpViscosity) {
+    unsafe {
+        guard(std::ptr::null_mut(), || {
+            free_handle(v);
+            Ok(())
+        })
+    };
 }
 
 /// `viscosity args...`; `ntypes` 0 when no simulation box exists yet.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_viscosity_command(
+pub unsafe extern "C" fn dmp_viscosity_command(
     v: *mut DmpViscosity,
     ntypes: c_int,
     narg: c_int,
     arg: *const *const c_char,
     err: *mut DmpError,
 ) -> bool {
-    guard(err, || {
-        let rules = &mut handle(v, "viscosity")?.0;
-        rules.command(ntypes.max(0) as usize, &words(narg, arg)?)
-    })
+    unsafe {
+        guard(err, || {
+            let rules = &mut handle(v, "viscosity")?.0;
+            rules.command(count(ntypes), &words(narg, arg)?)
+        })
+    }
 }
 
 /// The commands behind the laws as text (one per line) into `buf` (`cap` bytes, NUL-terminated
-/// when it fits); returns the text's length without the NUL (write nothing if `cap` is too small).
+/// when it fits); returns the text's length without the NUL (write nothing if `cap` is too
+/// small; 0 for a null `v`, -1 on failure).
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_viscosity_text(v: *const DmpViscosity, buf: *mut c_char, cap: c_int) -> c_int {
-    // SAFETY: null or a live handle from dmp_viscosity_new, not mutated during this call.
-    let Some(rules) = (unsafe { v.as_ref() }) else { return 0 };
-    let text = rules.0.to_text();
-    let out = slice_mut(buf, cap.max(0) as usize);
-    if out.len() > text.len() {
-        for (d, s) in out.iter_mut().zip(text.as_bytes()) {
-            *d = *s as c_char;
-        }
-        out[text.len()] = 0;
+pub unsafe extern "C" fn dmp_viscosity_text(v: *const DmpViscosity, buf: *mut c_char, cap: c_int) -> c_int {
+    unsafe {
+        entry(std::ptr::null_mut(), || {
+            let Some(rules) = v.as_ref() else { return Ok(0) };
+            let text = rules.0.to_text();
+            let out = slice_mut(buf, count(cap));
+            if out.len() > text.len() {
+                for (d, s) in out.iter_mut().zip(text.as_bytes()) {
+                    *d = *s as c_char;
+                }
+                out[text.len()] = 0;
+            }
+            Ok(text.len() as c_int)
+        })
     }
-    text.len() as c_int
 }
 
 /// Replace the laws with those of `text` (from [`dmp_viscosity_text`], read from a restart file).
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_viscosity_restore(v: *mut DmpViscosity, ntypes: c_int, text: *const c_char, err: *mut DmpError) -> bool {
-    guard(err, || {
-        let rules = &mut handle(v, "viscosity")?.0;
-        if text.is_null() {
-            return Err(UserError("lammps-dmp: no viscosity restart text".into()));
-        }
-        // SAFETY: LAMMPS passes the NUL-terminated state it read from the restart file.
-        let t = unsafe { CStr::from_ptr(text) }.to_str().map_err(|_| UserError("viscosity: restart text is not UTF-8".into()))?;
-        *rules = ViscosityRules::from_text(ntypes.max(0) as usize, t)?;
-        Ok(())
-    })
+pub unsafe extern "C" fn dmp_viscosity_restore(
+    v: *mut DmpViscosity,
+    ntypes: c_int,
+    text: *const c_char,
+    err: *mut DmpError,
+) -> bool {
+    unsafe {
+        guard(err, || {
+            let rules = &mut handle(v, "viscosity")?.0;
+            if text.is_null() {
+                return Err(UserError("lammps-dmp: no viscosity restart text".into()));
+            }
+            let t = CStr::from_ptr(text).to_str().map_err(|_| UserError("viscosity: restart text is not UTF-8".into()))?;
+            *rules = ViscosityRules::from_text(count(ntypes), t)?;
+            Ok(())
+        })
+    }
 }
 
 /// `compute sph/viscosity/atom`: μ of the `nlocal` owned atoms into `out`, 0 outside the group
 /// `groupbit` or where no law applies (`v` null: no `viscosity` command was given).
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_viscosity_atom(
+pub unsafe extern "C" fn dmp_viscosity_atom(
     v: *const DmpViscosity,
     ntypes: c_int,
     nlocal: c_int,
@@ -714,21 +1002,24 @@ pub extern "C" fn dmp_viscosity_atom(
     out: *mut f64,
     err: *mut DmpError,
 ) -> bool {
-    guard(err, || {
-        let n = nlocal.max(0) as usize;
-        let out = slice_mut(out, n);
-        // SAFETY: null or a live handle from dmp_viscosity_new, not mutated during this call.
-        let Some(rules) = (unsafe { v.as_ref() }) else {
-            out.iter_mut().for_each(|o| *o = 0.0);
-            return Ok(());
-        };
-        let per_type = rules.0.resolve(ntypes.max(0) as usize)?;
-        let (esph, cv) = (slice(esph, n), slice(cv, n));
-        if n > 0 && (esph.is_empty() || cv.is_empty()) {
-            return Err(UserError("compute sph/viscosity/atom: the atom style lacks esph and cv (use atom_style sph)".into()));
-        }
-        viscosity::viscosity_atom(&per_type, slice(mask, n), groupbit, slice(type_, n), esph, cv, slice(tag, n), out)
-    })
+    unsafe {
+        guard(err, || {
+            let n = count(nlocal);
+            let out = slice_mut(out, n);
+            let Some(rules) = v.as_ref() else {
+                out.iter_mut().for_each(|o| *o = 0.0);
+                return Ok(());
+            };
+            let per_type = rules.0.resolve(count(ntypes))?;
+            let (esph, cv) = (slice(esph, n), slice(cv, n));
+            if n > 0 && (esph.is_empty() || cv.is_empty()) {
+                return Err(UserError(
+                    "compute sph/viscosity/atom: the atom style lacks esph and cv (use atom_style sph)".into(),
+                ));
+            }
+            viscosity::viscosity_atom(&per_type, slice(mask, n), groupbit, slice(type_, n), esph, cv, slice(tag, n), out)
+        })
+    }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -763,23 +1054,36 @@ pub struct DmpBondTally {
 /// A `bond_style kv` instance, owned by its C++ `Bond`.
 pub struct DmpBondKV(KelvinVoigt);
 
-fn bond_kv_ref<'a>(p: *mut DmpBondKV) -> Result<&'a mut KelvinVoigt, UserError> {
-    handle(p, "bond style").map(|h| &mut h.0)
+/// # Safety
+/// As [`handle`].
+unsafe fn bond_kv_ref<'a>(p: *mut DmpBondKV) -> Result<&'a mut KelvinVoigt, UserError> {
+    unsafe { handle(p, "bond style") }.map(|h| &mut h.0)
 }
 
 #[no_mangle]
 pub extern "C" fn dmp_bond_kv_new() -> *mut DmpBondKV {
-    new_handle(DmpBondKV(KelvinVoigt::new()))
+    // SAFETY: no error pointer
+    unsafe { entry(std::ptr::null_mut(), || Ok(new_handle(DmpBondKV(KelvinVoigt::new())))) }
 }
 
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_bond_kv_free(p: *mut DmpBondKV) {
-    free_handle(p)
+pub unsafe extern "C" fn dmp_bond_kv_free(p: *mut DmpBondKV) {
+    unsafe {
+        guard(std::ptr::null_mut(), || {
+            free_handle(p);
+            Ok(())
+        })
+    };
 }
 
 /// `bond_coeff N K r0 b`; `setflag`: LAMMPS' nbondtypes + 1 flags, marked for the types set.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_bond_kv_coeff(
+pub unsafe extern "C" fn dmp_bond_kv_coeff(
     p: *mut DmpBondKV,
     nbondtypes: c_int,
     narg: c_int,
@@ -787,23 +1091,31 @@ pub extern "C" fn dmp_bond_kv_coeff(
     setflag: *mut c_int,
     err: *mut DmpError,
 ) -> bool {
-    guard(err, || {
-        let n = nbondtypes.max(0) as usize;
-        bond_kv_ref(p)?.coeff(n, &words(narg, arg)?, slice_mut(setflag, n + 1))
-    })
+    unsafe {
+        guard(err, || {
+            let n = count(nbondtypes);
+            bond_kv_ref(p)?.coeff(n, &words(narg, arg)?, slice_mut(setflag, n + 1))
+        })
+    }
 }
 
 /// Checks at `init_style`; `ghost_velocity` is LAMMPS' `comm->ghost_velocity`.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_bond_kv_init(p: *mut DmpBondKV, ghost_velocity: c_int, err: *mut DmpError) -> bool {
-    guard(err, || bond_kv_ref(p)?.init(ghost_velocity != 0))
+pub unsafe extern "C" fn dmp_bond_kv_init(p: *mut DmpBondKV, ghost_velocity: c_int, err: *mut DmpError) -> bool {
+    unsafe { guard(err, || bond_kv_ref(p)?.init(ghost_velocity != 0)) }
 }
 
 /// The time-step check at `run`: 1 and a message in `warning` when `dt` exceeds the spring's or
 /// the dashpot's stability limit; `mass_min` (nbondtypes + 1 entries) the smallest mass of an
 /// atom with a bond of each type over all ranks (+inf for none); 0 when within, -1 on failure.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_bond_kv_dt_check(
+pub unsafe extern "C" fn dmp_bond_kv_dt_check(
     p: *mut DmpBondKV,
     nbondtypes: c_int,
     mass_min: *const f64,
@@ -811,33 +1123,47 @@ pub extern "C" fn dmp_bond_kv_dt_check(
     warning: *mut DmpError,
     err: *mut DmpError,
 ) -> c_int {
-    warning_outcome(err, warning, || {
-        let kv = bond_kv_ref(p)?;
-        Ok(kv.dt_check(slice(mass_min, nbondtypes.max(0) as usize + 1), dt))
-    })
+    unsafe {
+        warning_outcome(err, warning, || {
+            let kv = bond_kv_ref(p)?;
+            Ok(kv.dt_check(slice(mass_min, count(nbondtypes) + 1), dt))
+        })
+    }
 }
 
-/// The coefficients of bond type `btype` (false, outputs untouched, if it is not set).
+/// The coefficients of bond type `btype` into `k`, `r0`, `b` (false, outputs untouched, if it
+/// is not set or a pointer is null).
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_bond_kv_coefficients(p: *const DmpBondKV, btype: c_int, k: *mut f64, r0: *mut f64, b: *mut f64) -> bool {
-    if p.is_null() || k.is_null() || r0.is_null() || b.is_null() {
-        return false;
-    }
-    // SAFETY: p came from dmp_bond_kv_new; k, r0, b point to one double each.
+pub unsafe extern "C" fn dmp_bond_kv_coefficients(
+    p: *mut DmpBondKV,
+    btype: c_int,
+    k: *mut f64,
+    r0: *mut f64,
+    b: *mut f64,
+) -> bool {
     unsafe {
-        match (*p).0.coefficients(btype.max(0) as usize) {
-            Some(c) => {
-                (*k, *r0, *b) = (c.k, c.r0, c.b);
-                true
-            }
-            None => false,
-        }
+        entry(std::ptr::null_mut(), || {
+            let (k, r0, b) = (try_mut(k, "k")?, try_mut(r0, "r0")?, try_mut(b, "b")?);
+            Ok(match bond_kv_ref(p)?.coefficients(count(btype)) {
+                Some(c) => {
+                    (*k, *r0, *b) = (c.k, c.r0, c.b);
+                    true
+                }
+                None => false,
+            })
+        })
     }
 }
 
 /// Set bond types 1..=n from arrays of n entries each (`read_restart`).
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_bond_kv_restore(
+pub unsafe extern "C" fn dmp_bond_kv_restore(
     p: *mut DmpBondKV,
     n: c_int,
     k: *const f64,
@@ -845,21 +1171,26 @@ pub extern "C" fn dmp_bond_kv_restore(
     b: *const f64,
     err: *mut DmpError,
 ) -> bool {
-    guard(err, || {
-        let n = n.max(0) as usize;
-        let (k, r0, b) = (slice(k, n), slice(r0, n), slice(b, n));
-        if k.len() < n || r0.len() < n || b.len() < n {
-            return Err(UserError("lammps-dmp: bond_style kv restart arrays missing".into()));
-        }
-        let c: Vec<KvCoeff> = (0..n).map(|t| KvCoeff { k: k[t], r0: r0[t], b: b[t] }).collect();
-        bond_kv_ref(p)?.set_all(&c)
-    })
+    unsafe {
+        guard(err, || {
+            let n = count(n);
+            let (k, r0, b) = (slice(k, n), slice(r0, n), slice(b, n));
+            if k.len() < n || r0.len() < n || b.len() < n {
+                return Err(UserError("lammps-dmp: bond_style kv restart arrays missing".into()));
+            }
+            let c: Vec<KvCoeff> = (0..n).map(|t| KvCoeff { k: k[t], r0: r0[t], b: b[t] }).collect();
+            bond_kv_ref(p)?.set_all(&c)
+        })
+    }
 }
 
 /// One force evaluation over LAMMPS' bond list (`nbondlist` triples i1, i2, type at
 /// `bondlist`, i.e. `neighbor->bondlist[0]`); `newton` is LAMMPS' newton_bond.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_bond_kv_compute(
+pub unsafe extern "C" fn dmp_bond_kv_compute(
     p: *mut DmpBondKV,
     atoms: *const DmpBondAtoms,
     nbondlist: c_int,
@@ -868,37 +1199,39 @@ pub extern "C" fn dmp_bond_kv_compute(
     tally: *const DmpBondTally,
     err: *mut DmpError,
 ) -> bool {
-    guard(err, || {
-        let kv = bond_kv_ref(p)?;
-        // SAFETY: the shim passes valid structs for the duration of the call.
-        let (a, t) = unsafe { (&*atoms, &*tally) };
-        let nall = a.nall.max(0) as usize;
-        let view =
-            BondAtoms { nlocal: a.nlocal.max(0) as usize, x: vec3(a.x, nall), v: vec3(a.v, nall), tag: slice(a.tag, nall) };
-        let f = vec3_mut(a.f, nall);
-        let bonds = slice(bondlist as *const [c_int; 3], nbondlist.max(0) as usize);
-        let newton = newton != 0;
-        if t.energy.is_null() && t.virial.is_null() && t.eatom.is_null() && t.vatom.is_null() {
-            return kv.compute(&view, f, bonds, newton, &mut NoTally);
-        }
-        let mut ev = EvTally {
-            nlocal: view.nlocal,
-            newton,
-            // SAFETY: energy points to one double, virial to 6, when not null.
-            energy: unsafe { t.energy.as_mut() },
-            virial: unsafe { (t.virial as *mut [f64; 6]).as_mut() },
-            eatom: (!t.eatom.is_null()).then(|| slice_mut(t.eatom, nall)),
-            vatom: (!t.vatom.is_null()).then(|| slice_mut(t.vatom as *mut [f64; 6], nall)),
-        };
-        kv.compute(&view, f, bonds, newton, &mut ev)
-    })
+    unsafe {
+        guard(err, || {
+            let kv = bond_kv_ref(p)?;
+            let (a, t) = (try_ref(atoms, "bond atoms")?, try_ref(tally, "bond tally")?);
+            let nall = count(a.nall);
+            let view = BondAtoms { nlocal: count(a.nlocal), x: vec3(a.x, nall), v: vec3(a.v, nall), tag: slice(a.tag, nall) };
+            let f = vec3_mut(a.f, nall);
+            let bonds = slice(bondlist as *const [c_int; 3], count(nbondlist));
+            let newton = newton != 0;
+            if t.energy.is_null() && t.virial.is_null() && t.eatom.is_null() && t.vatom.is_null() {
+                return kv.compute(&view, f, bonds, newton, &mut NoTally);
+            }
+            let mut ev = EvTally {
+                nlocal: view.nlocal,
+                newton,
+                energy: t.energy.as_mut(),
+                virial: (t.virial as *mut [f64; 6]).as_mut(),
+                eatom: (!t.eatom.is_null()).then(|| slice_mut(t.eatom, nall)),
+                vatom: (!t.vatom.is_null()).then(|| slice_mut(t.vatom as *mut [f64; 6], nall)),
+            };
+            kv.compute(&view, f, bonds, newton, &mut ev)
+        })
+    }
 }
 
 /// LAMMPS' `Bond::single` for bond type `btype` at squared distance `rsq`: the spring energy
 /// and `fforce` (force on atom 1 = fforce·Δx). `del` and `dv` (3 doubles each, Δx and Δv of
 /// the two atoms) may be null when no atoms are known; the dashpot then does not act.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_bond_kv_single(
+pub unsafe extern "C" fn dmp_bond_kv_single(
     p: *mut DmpBondKV,
     btype: c_int,
     rsq: f64,
@@ -908,18 +1241,16 @@ pub extern "C" fn dmp_bond_kv_single(
     fforce: *mut f64,
     err: *mut DmpError,
 ) -> bool {
-    guard(err, || {
-        let kv = bond_kv_ref(p)?;
-        let (d, w) = (slice(del, 3), slice(dv, 3));
-        let motion = (d.len() == 3 && w.len() == 3).then(|| ([d[0], d[1], d[2]], [w[0], w[1], w[2]]));
-        let (e, f) = kv.single(btype.max(0) as usize, rsq, motion)?;
-        // SAFETY: energy and fforce point to one double each of the caller's.
-        unsafe {
-            *energy = e;
-            *fforce = f;
-        }
-        Ok(())
-    })
+    unsafe {
+        guard(err, || {
+            let kv = bond_kv_ref(p)?;
+            let (energy, fforce) = (try_mut(energy, "energy")?, try_mut(fforce, "fforce")?);
+            let (d, w) = (slice(del, 3), slice(dv, 3));
+            let motion = (d.len() == 3 && w.len() == 3).then(|| ([d[0], d[1], d[2]], [w[0], w[1], w[2]]));
+            (*energy, *fforce) = kv.single(count(btype), rsq, motion)?;
+            Ok(())
+        })
+    }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -928,35 +1259,51 @@ pub extern "C" fn dmp_bond_kv_single(
 /// A `pair_style sph/heatgasliquid` instance, owned by its C++ `Pair`.
 pub struct DmpHeatGasLiquid(HeatGasLiquid);
 
-fn heatgasliquid_ref<'a>(p: *mut DmpHeatGasLiquid) -> Result<&'a mut HeatGasLiquid, UserError> {
-    handle(p, "pair style").map(|h| &mut h.0)
+/// # Safety
+/// As [`handle`].
+unsafe fn heatgasliquid_ref<'a>(p: *mut DmpHeatGasLiquid) -> Result<&'a mut HeatGasLiquid, UserError> {
+    unsafe { handle(p, "pair style") }.map(|h| &mut h.0)
 }
 
 #[no_mangle]
 pub extern "C" fn dmp_heatgasliquid_new() -> *mut DmpHeatGasLiquid {
-    new_handle(DmpHeatGasLiquid(HeatGasLiquid::new()))
+    // SAFETY: no error pointer
+    unsafe { entry(std::ptr::null_mut(), || Ok(new_handle(DmpHeatGasLiquid(HeatGasLiquid::new())))) }
 }
 
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_heatgasliquid_free(p: *mut DmpHeatGasLiquid) {
-    free_handle(p)
+pub unsafe extern "C" fn dmp_heatgasliquid_free(p: *mut DmpHeatGasLiquid) {
+    unsafe {
+        guard(std::ptr::null_mut(), || {
+            free_handle(p);
+            Ok(())
+        })
+    };
 }
 
 /// `pair_style sph/heatgasliquid args...`; `ntypes` 0 when no simulation box exists yet.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_heatgasliquid_settings(
+pub unsafe extern "C" fn dmp_heatgasliquid_settings(
     p: *mut DmpHeatGasLiquid,
     ntypes: c_int,
     narg: c_int,
     arg: *const *const c_char,
     err: *mut DmpError,
 ) -> bool {
-    guard(err, || heatgasliquid_ref(p)?.settings(&words(narg, arg)?, ntypes.max(0) as usize))
+    unsafe { guard(err, || heatgasliquid_ref(p)?.settings(&words(narg, arg)?, count(ntypes))) }
 }
 
 /// `pair_coeff I J h`; `setflag`: LAMMPS' (ntypes+1)² block, marked for the pairs this line sets.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_heatgasliquid_coeff(
+pub unsafe extern "C" fn dmp_heatgasliquid_coeff(
     p: *mut DmpHeatGasLiquid,
     ntypes: c_int,
     narg: c_int,
@@ -964,58 +1311,74 @@ pub extern "C" fn dmp_heatgasliquid_coeff(
     setflag: *mut c_int,
     err: *mut DmpError,
 ) -> bool {
-    guard(err, || {
-        let n = ntypes.max(0) as usize;
-        let flags = slice_mut(setflag, (n + 1) * (n + 1));
-        heatgasliquid_ref(p)?.coeff(n, &words(narg, arg)?, flags)
-    })
+    unsafe {
+        guard(err, || {
+            let n = count(ntypes);
+            let flags = slice_mut(setflag, (n + 1) * (n + 1));
+            heatgasliquid_ref(p)?.coeff(n, &words(narg, arg)?, flags)
+        })
+    }
 }
 
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_heatgasliquid_init(p: *mut DmpHeatGasLiquid, err: *mut DmpError) -> bool {
-    guard(err, || heatgasliquid_ref(p)?.init())
+pub unsafe extern "C" fn dmp_heatgasliquid_init(p: *mut DmpHeatGasLiquid, err: *mut DmpError) -> bool {
+    unsafe { guard(err, || heatgasliquid_ref(p)?.init()) }
 }
 
+/// The cutoff of types `i`, `j` into `cut`.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_heatgasliquid_init_one(
+pub unsafe extern "C" fn dmp_heatgasliquid_init_one(
     p: *mut DmpHeatGasLiquid,
     i: c_int,
     j: c_int,
     cut: *mut f64,
     err: *mut DmpError,
 ) -> bool {
-    guard(err, || {
-        let c = heatgasliquid_ref(p)?.init_one(i.max(0) as usize, j.max(0) as usize)?;
-        // SAFETY: cut points to one double of the caller's.
-        unsafe { *cut = c };
-        Ok(())
-    })
+    unsafe {
+        guard(err, || {
+            let out = try_mut(cut, "cut")?;
+            *out = heatgasliquid_ref(p)?.init_one(count(i), count(j))?;
+            Ok(())
+        })
+    }
 }
 
 /// The smallest density of this rank's owned atoms of each type the style acts on, into
 /// `rho_min` (ntypes + 1 entries, +inf where there are none), for the caller's MPI_MIN.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_heatgasliquid_rho_min(
+pub unsafe extern "C" fn dmp_heatgasliquid_rho_min(
     p: *mut DmpHeatGasLiquid,
     atoms: *const DmpAtoms,
     rho_min: *mut f64,
     err: *mut DmpError,
 ) -> bool {
-    guard(err, || {
-        let hgl = heatgasliquid_ref(p)?;
-        // SAFETY: the shim passes a valid struct for the duration of the call.
-        let a = unsafe { &*atoms };
-        let out = slice_mut(rho_min, a.ntypes.max(0) as usize + 1);
-        hgl.local_rho_min(&particles(a), out);
-        Ok(())
-    })
+    unsafe {
+        guard(err, || {
+            let hgl = heatgasliquid_ref(p)?;
+            let a = try_ref(atoms, "atoms")?;
+            let out = slice_mut(rho_min, count(a.ntypes) + 1);
+            hgl.local_rho_min(&particles(a), out);
+            Ok(())
+        })
+    }
 }
 
 /// The time-step check at setup: 1 and a message in `warning` when `dt` exceeds the
 /// explicit-diffusion estimate (from the global per-type `rho_min` and the per-type `mass`,
 /// ntypes + 1 entries each), 0 when it does not, -1 and `err` on failure.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_heatgasliquid_dt_check(
+pub unsafe extern "C" fn dmp_heatgasliquid_dt_check(
     p: *mut DmpHeatGasLiquid,
     ntypes: c_int,
     rho_min: *const f64,
@@ -1025,17 +1388,22 @@ pub extern "C" fn dmp_heatgasliquid_dt_check(
     warning: *mut DmpError,
     err: *mut DmpError,
 ) -> c_int {
-    warning_outcome(err, warning, || {
-        let hgl = heatgasliquid_ref(p)?;
-        let n1 = ntypes.max(0) as usize + 1;
-        Ok(hgl.dt_warning(slice(rho_min, n1), slice(mass, n1), dt, dimension == 3))
-    })
+    unsafe {
+        warning_outcome(err, warning, || {
+            let hgl = heatgasliquid_ref(p)?;
+            let n1 = count(ntypes) + 1;
+            Ok(hgl.dt_warning(slice(rho_min, n1), slice(mass, n1), dt, dimension == 3))
+        })
+    }
 }
 
 /// One evaluation: adds the heat exchange to `desph`; `cutsq` the style's (ntypes+1)² squared
 /// cutoffs as LAMMPS set them, `dimension` 2 or 3, `newton` LAMMPS' newton_pair.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_heatgasliquid_compute(
+pub unsafe extern "C" fn dmp_heatgasliquid_compute(
     p: *mut DmpHeatGasLiquid,
     atoms: *const DmpAtoms,
     list: *const DmpNeighList,
@@ -1044,25 +1412,28 @@ pub extern "C" fn dmp_heatgasliquid_compute(
     newton: c_int,
     err: *mut DmpError,
 ) -> bool {
-    guard(err, || {
-        let hgl = heatgasliquid_ref(p)?;
-        // SAFETY: the shim passes valid structs for the duration of the call.
-        let (a, l) = unsafe { (&*atoms, &*list) };
-        let nall = a.nall.max(0) as usize;
-        let parts = particles(a);
-        let desph = slice_mut(a.desph, nall);
-        let n1 = a.ntypes.max(0) as usize + 1;
-        let cutsq = slice(cutsq, n1 * n1);
-        hgl.compute(&parts, desph, &raw_list(l, nall), cutsq, dimension == 3, newton != 0)
-    })
+    unsafe {
+        guard(err, || {
+            let hgl = heatgasliquid_ref(p)?;
+            let (a, l) = (try_ref(atoms, "atoms")?, try_ref(list, "neighbour list")?);
+            let nall = count(a.nall);
+            let parts = particles(a);
+            let desph = slice_mut(a.desph, nall);
+            let cutsq = cutsq_of(cutsq, a.ntypes);
+            hgl.compute(&parts, desph, &raw_list(l, nall)?, cutsq, dimension == 3, newton != 0)
+        })
+    }
 }
 
 /// `compute sph/heatgasliquid/t/atom`: the temperature each of the `nlocal` owned atoms has by
 /// the law of its phase in the `sph/heatgasliquid` instance `p`, written to `out` (nlocal
 /// entries); 0 outside the group `groupbit` and for types in neither phase. `mass`: per-type
 /// masses, ntypes + 1 entries.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub extern "C" fn dmp_compute_heatgasliquid_t_atom(
+pub unsafe extern "C" fn dmp_compute_heatgasliquid_t_atom(
     p: *mut DmpHeatGasLiquid,
     nlocal: c_int,
     mask: *const c_int,
@@ -1074,23 +1445,25 @@ pub extern "C" fn dmp_compute_heatgasliquid_t_atom(
     out: *mut f64,
     err: *mut DmpError,
 ) -> bool {
-    guard(err, || {
-        let hgl = heatgasliquid_ref(p)?;
-        let n = nlocal.max(0) as usize;
-        let esph = slice(esph, n);
-        if n > 0 && esph.is_empty() {
-            return Err(UserError("lammps-dmp: the atom style lacks the SPH per-atom arrays".into()));
-        }
-        let mass = slice(mass, ntypes.max(0) as usize + 1);
-        hgl.atom_temperatures(slice(mask, n), groupbit, slice(type_, n), esph, mass, slice_mut(out, n))
-    })
+    unsafe {
+        guard(err, || {
+            let hgl = heatgasliquid_ref(p)?;
+            let n = count(nlocal);
+            let esph = slice(esph, n);
+            if n > 0 && esph.is_empty() {
+                return Err(UserError("lammps-dmp: the atom style lacks the SPH per-atom arrays".into()));
+            }
+            let mass = slice(mass, count(ntypes) + 1);
+            hgl.atom_temperatures(slice(mask, n), groupbit, slice(type_, n), esph, mass, slice_mut(out, n))
+        })
+    }
 }
 
 // ---------------------------------------------------------------------------------------
 // entry points into LAMMPS (implemented by the shim; exported from here because a cdylib
-// exports only Rust's symbols)
+// exports only Rust's symbols). They only forward, and are "C-unwind": see the module's doc.
 
-extern "C" {
+extern "C-unwind" {
     fn dmp_shim_plugin_init(lmp: *mut c_void, handle: *mut c_void, regfunc: *mut c_void);
     fn dmp_shim_input_file(input: *mut c_void);
     fn dmp_shim_lammps_create(lmp: *mut c_void);
@@ -1102,80 +1475,104 @@ extern "C" {
 /// For a LAMMPS instance created without a screen (`-screen none`): give it one that passes
 /// `ERROR` lines to stderr and drops the rest, so that an error that ends the process is seen.
 /// 1 if installed, 0 if the instance has a screen, -1 on failure.
+///
+/// # Safety
+/// `lmp` is null or a live `LAMMPS *`.
 #[no_mangle]
-pub extern "C" fn dmp_errors_to_stderr(lmp: *mut c_void) -> c_int {
+pub unsafe extern "C-unwind" fn dmp_errors_to_stderr(lmp: *mut c_void) -> c_int {
     if lmp.is_null() {
         return -1;
     }
-    // SAFETY: lmp is a live LAMMPS instance.
     unsafe { dmp_shim_errors_to_stderr(lmp) }
 }
 
 /// The LAMMPS plugin entry point (`plugin load`).
+///
+/// # Safety
+/// LAMMPS' plugin loader passes its `LAMMPS *`, the dlopen handle and its regfunc.
 #[no_mangle]
-pub extern "C" fn lammpsplugin_init(lmp: *mut c_void, handle: *mut c_void, regfunc: *mut c_void) {
-    // SAFETY: LAMMPS' plugin loader passes its LAMMPS*, the dlopen handle and its regfunc.
+pub unsafe extern "C-unwind" fn lammpsplugin_init(lmp: *mut c_void, handle: *mut c_void, regfunc: *mut c_void) {
+    if lmp.is_null() || regfunc.is_null() {
+        return;
+    }
     unsafe { dmp_shim_plugin_init(lmp, handle, regfunc) }
 }
 
 /// Interposes `LAMMPS_NS::Input::file()` when preloaded into the stock `lmp` (bin/lmp-dmp):
 /// registers every style of the package, then runs the real input loop.
+///
+/// # Safety
+/// Called by lmp's main() as `Input::file()` on a valid `Input *`.
 #[export_name = "_ZN9LAMMPS_NS5Input4fileEv"]
-pub extern "C" fn dmp_input_file_interposer(input: *mut c_void) {
-    // SAFETY: called by lmp's main() as Input::file() on a valid Input*.
+pub unsafe extern "C-unwind" fn dmp_input_file_interposer(input: *mut c_void) {
     unsafe { dmp_shim_input_file(input) }
 }
 
 /// Interposes `LAMMPS_NS::LAMMPS::create()` when preloaded: LAMMPS calls it when an instance
 /// is constructed and again at `clear`, which rebuilds the style registries; registering after
 /// it keeps the styles available across `clear`.
+///
+/// # Safety
+/// Called by LAMMPS as `LAMMPS::create()` on a valid `LAMMPS *`.
 #[export_name = "_ZN9LAMMPS_NS6LAMMPS6createEv"]
-pub extern "C" fn dmp_lammps_create_interposer(lmp: *mut c_void) {
-    // SAFETY: called by LAMMPS as LAMMPS::create() on a valid LAMMPS*.
+pub unsafe extern "C-unwind" fn dmp_lammps_create_interposer(lmp: *mut c_void) {
     unsafe { dmp_shim_lammps_create(lmp) }
 }
 
 /// Interpose the two constructors of `LAMMPS_NS::Atom` (complete object and base object,
 /// `Atom::Atom(LAMMPS*)`) when preloaded: `replicate` builds a new Atom whose registry of atom
 /// styles must hold `sph` and `meso` before it re-creates the deck's atom style in it.
+///
+/// # Safety
+/// Called by LAMMPS as the constructor of the Atom at `atom`, for instance `lmp`.
 #[export_name = "_ZN9LAMMPS_NS4AtomC1EPNS_6LAMMPSE"]
-pub extern "C" fn dmp_atom_complete_ctor_interposer(atom: *mut c_void, lmp: *mut c_void) {
-    // SAFETY: called by LAMMPS as the constructor of the Atom at `atom`, for instance `lmp`.
+pub unsafe extern "C-unwind" fn dmp_atom_complete_ctor_interposer(atom: *mut c_void, lmp: *mut c_void) {
     unsafe { dmp_shim_atom_constructed(atom, lmp, 1) }
 }
 
+/// # Safety
+/// As [`dmp_atom_complete_ctor_interposer`], the base-object constructor.
 #[export_name = "_ZN9LAMMPS_NS4AtomC2EPNS_6LAMMPSE"]
-pub extern "C" fn dmp_atom_base_ctor_interposer(atom: *mut c_void, lmp: *mut c_void) {
-    // SAFETY: as above, the base-object constructor.
+pub unsafe extern "C-unwind" fn dmp_atom_base_ctor_interposer(atom: *mut c_void, lmp: *mut c_void) {
     unsafe { dmp_shim_atom_constructed(atom, lmp, 0) }
 }
 
 /// Make every style of the package available in a LAMMPS instance (a `LAMMPS*`, e.g. the
-/// `lmp` handle of Python's `lammps.lammps()`). Returns the number of styles registered.
+/// `lmp` handle of Python's `lammps.lammps()`). Returns the number of styles registered, -1
+/// for a null `lmp`.
+///
+/// # Safety
+/// `lmp` is null or a live `LAMMPS *`.
 #[no_mangle]
-pub extern "C" fn dmp_register(lmp: *mut c_void) -> c_int {
+pub unsafe extern "C-unwind" fn dmp_register(lmp: *mut c_void) -> c_int {
     if lmp.is_null() {
         return -1;
     }
-    // SAFETY: lmp is a live LAMMPS instance.
     unsafe { dmp_shim_register(lmp) }
 }
 
 // ---------------------------------------------------------------------------------------
 // reports of the integrators' scans for non-finite values
 
-/// The `ERROR:` text for a NaN or infinity an integrator stage found.
-fn non_finite_error(a: &DmpIntegrate, stage: c_int, bad: integrate::NonFinite) -> UserError {
-    let style = if stage == 3 || stage == 9 { "fix sph/stationary" } else { "fix sph" };
-    let n = a.nlocal.max(0) as usize;
-    let who = match slice(a.tag, n).get(bad.index) {
+/// Who an error names: the atom ID from `tags`, else the local index.
+fn atom_name(tags: &[c_int], index: usize) -> String {
+    match tags.get(index) {
         Some(tag) => format!("atom {tag}"),
-        None => format!("local atom {}", bad.index),
+        None => format!("local atom {index}"),
+    }
+}
+
+/// The `ERROR:` text for a NaN or infinity an integrator stage found.
+fn non_finite_error(a: &DmpIntegrate, tags: &[c_int], stage: DmpFixStage, bad: integrate::NonFinite) -> UserError {
+    let style = match stage {
+        DmpFixStage::StationaryHalf | DmpFixStage::CheckStationary => "fix sph/stationary",
+        _ => "fix sph",
     };
+    let who = atom_name(tags, bad.index);
     let value = if bad.width == 3 { format!("{:?}", bad.value) } else { format!("{:?}", bad.value[0]) };
     let when = match stage {
-        0 => "at the start of the run",
-        8 | 9 => "after the force evaluation at the start of the run",
+        DmpFixStage::Setup => "at the start of the run",
+        DmpFixStage::CheckMoving | DmpFixStage::CheckStationary => "after the force evaluation at the start of the run",
         _ => "after this step's force evaluation",
     };
     UserError(format!(
@@ -1185,12 +1582,8 @@ fn non_finite_error(a: &DmpIntegrate, stage: c_int, bad: integrate::NonFinite) -
 }
 
 /// The `ERROR:` text for an atom whose velocity would carry it out of its neighbours' reach.
-fn runaway_error(a: &DmpIntegrate, r: Runaway) -> UserError {
-    let n = a.nlocal.max(0) as usize;
-    let who = match slice(a.tag, n).get(r.index) {
-        Some(tag) => format!("atom {tag}"),
-        None => format!("local atom {}", r.index),
-    };
+fn runaway_error(a: &DmpIntegrate, tags: &[c_int], r: Runaway) -> UserError {
+    let who = atom_name(tags, r.index);
     UserError(format!(
         "fix sph: {who} would move {:?} in the next step (dt = {:?}, velocity after the half kick v + dtf f/m = {:?}) \
          at step {}, farther than the neighbour cutoff {:?} (pair cutoff + skin); the run has blown up (a force far \
@@ -1198,4 +1591,128 @@ fn runaway_error(a: &DmpIntegrate, r: Runaway) -> UserError {
          and cannot continue",
         r.step, a.dtv, r.v, a.ntimestep, r.limit
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn text(e: &DmpError) -> String {
+        // SAFETY: write_error NUL-terminates
+        unsafe { CStr::from_ptr(e.text.as_ptr()) }.to_string_lossy().into_owned()
+    }
+
+    fn new_error() -> DmpError {
+        DmpError { text: [0; 1024] }
+    }
+
+    #[test]
+    fn enum_values_from_c_are_checked() {
+        for (k, &kind) in PairKind::ALL.iter().enumerate() {
+            assert_eq!(from_c::<PairKind>(k as c_int).unwrap(), kind);
+        }
+        for bad in [-1, 7, 42, c_int::MAX, c_int::MIN] {
+            assert!(dmp_pair_new(bad).is_null(), "pair kind {bad}");
+        }
+        let p = dmp_pair_new(PairKind::TaitWater as c_int);
+        assert!(!p.is_null());
+        // SAFETY: p came from dmp_pair_new
+        unsafe { dmp_pair_free(p) };
+        assert_eq!(from_c::<AtomQuantity>(2).unwrap(), AtomQuantity::Temperature);
+        assert_eq!(from_c::<DmpFixStage>(9).unwrap(), DmpFixStage::CheckStationary);
+        for bad in [4, 5, 7, 10, -1] {
+            assert!(from_c::<DmpFixStage>(bad).is_err(), "stage {bad}");
+        }
+    }
+
+    #[test]
+    fn an_unknown_stage_or_quantity_is_an_error_not_undefined_behaviour() {
+        let mut err = new_error();
+        let view = DmpIntegrate {
+            nlocal: 0,
+            groupbit: 1,
+            mask: std::ptr::null(),
+            x: std::ptr::null_mut(),
+            v: std::ptr::null_mut(),
+            f: std::ptr::null(),
+            vest: std::ptr::null_mut(),
+            rho: std::ptr::null_mut(),
+            drho: std::ptr::null(),
+            esph: std::ptr::null_mut(),
+            desph: std::ptr::null(),
+            type_: std::ptr::null(),
+            mass: std::ptr::null(),
+            ntypes: 0,
+            rmass: std::ptr::null(),
+            dtf: 0.0,
+            dtv: 0.0,
+            dth: 0.0,
+            tag: std::ptr::null(),
+            ntimestep: 0,
+            max_move: 0.0,
+        };
+        // SAFETY: valid or null pointers, as the contract allows
+        unsafe {
+            assert!(!dmp_fix_sph(5, &view, &mut err));
+            assert_eq!(text(&err), "lammps-dmp: unknown integrator stage 5");
+            assert!(dmp_fix_sph(DmpFixStage::Initial as c_int, &view, &mut err));
+            let null: *const f64 = std::ptr::null();
+            assert!(!dmp_compute_sph_atom(3, 0, std::ptr::null(), 1, null, null, null, std::ptr::null_mut(), &mut err));
+            assert_eq!(text(&err), "lammps-dmp: unknown per-atom quantity 3");
+        }
+    }
+
+    #[test]
+    fn null_pointers_are_errors() {
+        let mut err = new_error();
+        // SAFETY: null pointers, which the entries reject
+        unsafe {
+            assert!(!dmp_fix_sph(DmpFixStage::Setup as c_int, std::ptr::null(), &mut err));
+            assert_eq!(text(&err), "lammps-dmp internal error: null integrator view pointer");
+            let p = dmp_pair_new(PairKind::TaitWater as c_int);
+            let list =
+                DmpNeighList { inum: 0, ilist: std::ptr::null(), numneigh: std::ptr::null(), firstneigh: std::ptr::null() };
+            assert!(!dmp_pair_compute(p, std::ptr::null(), &list, std::ptr::null(), 3, 1, std::ptr::null(), &mut err));
+            assert_eq!(text(&err), "lammps-dmp internal error: null atoms pointer");
+            assert!(!dmp_pair_init_one(p, 1, 1, std::ptr::null_mut(), &mut err));
+            assert_eq!(text(&err), "lammps-dmp internal error: null cut pointer");
+            dmp_pair_free(p);
+            assert!(!dmp_pair_settings(std::ptr::null_mut(), 0, std::ptr::null(), &mut err));
+            assert_eq!(text(&err), "lammps-dmp: pair style used before it was created");
+            let mut k = 0.0;
+            assert!(!dmp_bond_kv_coefficients(std::ptr::null_mut(), 1, &mut k, &mut k, std::ptr::null_mut()));
+            assert_eq!(dmp_unpack(2, 0, [1.0, 2.0].as_ptr(), 1, std::ptr::null_mut()), -1);
+            assert_eq!(dmp_unpack(0, 0, std::ptr::null(), 1, std::ptr::null_mut()), 0);
+            // errors with no error pointer are only the failure value
+            assert!(!dmp_pair_settings(std::ptr::null_mut(), 0, std::ptr::null(), std::ptr::null_mut()));
+        }
+    }
+
+    #[test]
+    fn a_panic_becomes_the_failure_value_and_a_message() {
+        let mut err = new_error();
+        // SAFETY: err is a valid DmpError
+        let r: c_int = unsafe { entry(&mut err, || -> Result<c_int, UserError> { panic!("boom") }) };
+        assert_eq!(r, -1);
+        assert_eq!(text(&err), "lammps-dmp internal error (Rust panic): boom");
+    }
+
+    #[test]
+    fn pack_and_unpack_check_their_indices() {
+        let src = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
+        let mut buf = [0.0; 4];
+        // SAFETY: arrays of the lengths given
+        unsafe {
+            assert_eq!(dmp_pack(2, [2, 0].as_ptr(), src.as_ptr(), 2, 3, buf.as_mut_ptr()), 4);
+            assert_eq!(buf, [5.0, 6.0, 1.0, 2.0]);
+            assert_eq!(dmp_pack(1, [3].as_ptr(), src.as_ptr(), 2, 3, buf.as_mut_ptr()), -1);
+            assert_eq!(dmp_pack(1, [-1].as_ptr(), src.as_ptr(), 2, 3, buf.as_mut_ptr()), -1);
+            let mut dst = [0.0; 6];
+            assert_eq!(dmp_unpack(2, 1, [7.0, 8.0, 9.0, 10.0].as_ptr(), 2, dst.as_mut_ptr()), 4);
+            assert_eq!(dst, [0.0, 0.0, 7.0, 8.0, 9.0, 10.0]);
+            assert_eq!(dmp_unpack_add(1, [0].as_ptr(), [1.0, 1.0].as_ptr(), 2, 3, dst.as_mut_ptr()), 2);
+            assert_eq!(dst[..2], [1.0, 1.0]);
+            assert_eq!(dmp_unpack_add(1, [3].as_ptr(), [1.0, 1.0].as_ptr(), 2, 3, dst.as_mut_ptr()), -1);
+        }
+    }
 }

@@ -223,8 +223,8 @@ fn fuzz_bond_kv_coeff() {
             let w: Vec<&str> = ws.iter().map(String::as_str).collect();
             let mut flags = vec![0; n + 1];
             if kv.coeff(n, &w, &mut flags).is_ok() {
-                for t in 1..=n {
-                    if flags[t] != 0 {
+                for (t, &flag) in flags.iter().enumerate().skip(1) {
+                    if flag != 0 {
                         let c = kv.coefficients(t).unwrap();
                         for v in [c.k, c.r0, c.b] {
                             prop_assert!(v.is_finite() && v >= 0.0, "{c:?}");

@@ -177,8 +177,8 @@ pub fn sph_final(a: &mut SphAtoms, groupbit: i32, s: Step, max_move: f64) -> Res
         forced_panic(a, i);
         let dtfm = s.dtf / a.mass_of(i);
         let (f, desph, drho) = (a.f[i], a.desph[i], a.drho[i]);
-        for k in 0..3 {
-            a.v[i][k] += dtfm * f[k];
+        for (v, f) in a.v[i].iter_mut().zip(f) {
+            *v += dtfm * f;
         }
         a.esph[i] += s.dth * desph;
         a.rho[i] += s.dth * drho;
@@ -200,6 +200,7 @@ fn drift_velocity(v: [f64; 3], f: [f64; 3], dtfm: f64) -> [f64; 3] {
 /// |v + dtf f/m|², or +∞ to look without a precomputed maximum) says there is one.
 fn runaway(a: &SphAtoms, groupbit: i32, s: Step, max_move: f64, fastest: f64) -> Option<Runaway> {
     let limit2 = (max_move / s.dtv) * (max_move / s.dtv);
+    #[allow(clippy::neg_cmp_op_on_partial_ord, reason = "a NaN `fastest` is no runaway: the non-finite scan reports it")]
     if !(fastest > limit2) {
         return None;
     }
@@ -284,13 +285,19 @@ pub fn check_rates(a: &SphAtoms, groupbit: i32, moving: bool) -> Result<(), NonF
     verdict(a, groupbit, !sum.is_finite(), which)
 }
 
-/// What a `compute sph/*/atom` reports.
+/// What `compute sph/rho/atom`, `sph/e/atom` and `sph/t/atom` report; crosses the C ABI
+/// (`dmp_compute_sph_atom`) as the C enum `DmpAtomQuantity`.
+#[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum AtomQuantity {
     Density,
     Energy,
     /// T = esph/cv (0 where cv ≤ 0, which has no temperature)
     Temperature,
+}
+
+impl AtomQuantity {
+    pub const ALL: [AtomQuantity; 3] = [AtomQuantity::Density, AtomQuantity::Energy, AtomQuantity::Temperature];
 }
 
 /// Fill `out` for the owned atoms: the quantity in the group, 0 outside it.

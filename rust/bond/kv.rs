@@ -157,7 +157,7 @@ impl KelvinVoigt {
         let (mut spring, mut dashpot) = (None, None);
         for t in 1..=self.n {
             let Some(&m) = mass_min.get(t) else { continue };
-            if !self.set[t] || !(m.is_finite() && m > 0.0) {
+            if !(self.set[t] && m.is_finite() && m > 0.0) {
                 continue;
             }
             let c = self.coeff[t];

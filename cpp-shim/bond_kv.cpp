@@ -25,8 +25,6 @@ namespace {
 
 const char *const NAME = "bond_style kv";
 
-double *first(double **a) { return a ? a[0] : nullptr; }
-
 // the shortest of %.15g and %.17g that reads back as the same double, so that a data file
 // keeps the coefficients exactly
 void print_exact(FILE *fp, double v)
@@ -56,11 +54,6 @@ BondKV::~BondKV()
   if (allocated) memory->destroy(setflag);
 }
 
-void BondKV::check(bool ok, const DmpError &err, bool all)
-{
-  check_outcome(lmp, ok, err, all);
-}
-
 // setflag for bond types 1..nbondtypes, grown (keeping what is set) should the number of bond
 // types have grown since, so that it always has the nbondtypes + 1 entries the core marks
 void BondKV::allocate()
@@ -77,13 +70,13 @@ void BondKV::coeff(int narg, char **arg)
 {
   allocate();
   DmpError err;
-  check(dmp_bond_kv_coeff(core, atom->nbondtypes, narg, arg, setflag, &err), err);
+  check_outcome(lmp, dmp_bond_kv_coeff(core, atom->nbondtypes, narg, arg, setflag, &err), err);
 }
 
 void BondKV::init_style()
 {
   DmpError err;
-  check(dmp_bond_kv_init(core, comm->ghost_velocity, &err), err);
+  check_outcome(lmp, dmp_bond_kv_init(core, comm->ghost_velocity, &err), err);
   check_timestep();
 }
 
@@ -106,8 +99,7 @@ void BondKV::check_timestep()
   MPI_Allreduce(local.data(), global.data(), n1, MPI_DOUBLE, MPI_MIN, world);
   DmpError err, warning;
   int warned = dmp_bond_kv_dt_check(core, atom->nbondtypes, global.data(), update->dt, &warning, &err);
-  check(warned >= 0, err);
-  if (warned == 1 && comm->me == 0) error->warning(FLERR, warning.text);
+  report_dt_check(lmp, warned, warning, err);
 }
 
 double BondKV::equilibrium_distance(int btype)
@@ -119,13 +111,7 @@ double BondKV::equilibrium_distance(int btype)
 void BondKV::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
-  DmpBondAtoms a;
-  a.nlocal = atom->nlocal;
-  a.nall = atom->nlocal + atom->nghost;
-  a.x = first(atom->x);
-  a.v = first(atom->v);
-  a.f = first(atom->f);
-  a.tag = atom->tag;
+  DmpBondAtoms a = bond_atoms_view(atom);
   DmpBondTally t;
   t.energy = eflag_global ? &energy : nullptr;
   t.virial = vflag_global ? virial : nullptr;
@@ -133,7 +119,7 @@ void BondKV::compute(int eflag, int vflag)
   t.vatom = vflag_atom ? first(vatom) : nullptr;
   int **bondlist = neighbor->bondlist;
   DmpError err;
-  check(dmp_bond_kv_compute(core, &a, neighbor->nbondlist, bondlist ? bondlist[0] : nullptr, force->newton_bond,
+  check_outcome(lmp, dmp_bond_kv_compute(core, &a, neighbor->nbondlist, bondlist ? bondlist[0] : nullptr, force->newton_bond,
                             &t, &err),
         err, false);
 }
@@ -163,7 +149,7 @@ void BondKV::read_restart(FILE *fp)
   MPI_Bcast(r0.data(), n, MPI_DOUBLE, 0, world);
   MPI_Bcast(b.data(), n, MPI_DOUBLE, 0, world);
   DmpError err;
-  check(dmp_bond_kv_restore(core, n, k.data(), r0.data(), b.data(), &err), err);
+  check_outcome(lmp, dmp_bond_kv_restore(core, n, k.data(), r0.data(), b.data(), &err), err);
   for (int t = 1; t <= n; t++) setflag[t] = 1;
 }
 

@@ -26,7 +26,6 @@ class BondKV : public LAMMPS_NS::Bond {
   DmpBondKV *core;
   int nsetflag;    // bond types setflag has room for
   void allocate();
-  void check(bool ok, const DmpError &err, bool all = true);
   void check_timestep();
 };
 

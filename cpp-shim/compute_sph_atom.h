@@ -4,19 +4,20 @@
 #define DMP_COMPUTE_SPH_ATOM_H
 
 #include "compute.h"
+#include "dmp_core.h"
 
 namespace dmp {
 
 class ComputeSPHAtom : public LAMMPS_NS::Compute {
  public:
-  ComputeSPHAtom(LAMMPS_NS::LAMMPS *lmp, int narg, char **arg, int which);
+  ComputeSPHAtom(LAMMPS_NS::LAMMPS *lmp, int narg, char **arg, DmpAtomQuantity which);
   ~ComputeSPHAtom() override;
   void init() override {}
   void compute_peratom() override;
   double memory_usage() override;
 
  private:
-  int which;    // 0 rho, 1 e, 2 t
+  DmpAtomQuantity which;
   int nmax;
   double *values;
 };

@@ -2,6 +2,7 @@
 // rust/sph/heatgasliquid.rs (rust/sph/heatgasliquid/temperature.rs for this compute).
 #include "compute_sph_heatgasliquid_t_atom.h"
 
+#include "dmp_shim.h"
 #include "pair_sph_heatgasliquid.h"
 
 #include "atom.h"
@@ -29,11 +30,8 @@ struct CoreOf : PairSPHHeatGasLiquid {
 ComputeSPHHeatGasLiquidTAtom::ComputeSPHHeatGasLiquidTAtom(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), nmax(0), temperature(nullptr)
 {
-  if (narg != 3)
-    error->all(FLERR, std::string(LABEL) + ": expects no arguments after the group (compute ID group " + arg[2] +
-                          "), got " + std::to_string(narg - 3));
-  if (!atom->esph_flag)
-    error->all(FLERR, std::string(LABEL) + " requires atom_style sph (or hybrid with sph): the atom style has no esph");
+  require_no_args_after_group(lmp, "compute", narg, arg);
+  require_sph_atom_style(lmp, LABEL, SPH_ESPH);
   peratom_flag = 1;
   size_peratom_cols = 0;
 }
@@ -57,18 +55,13 @@ DmpHeatGasLiquid *ComputeSPHHeatGasLiquidTAtom::heatgasliquid_core()
 void ComputeSPHHeatGasLiquidTAtom::init()
 {
   heatgasliquid_core();
-  if (!atom->mass) error->all(FLERR, std::string(LABEL) + " requires per-type masses");
+  require_per_type_masses(lmp, LABEL);
 }
 
 void ComputeSPHHeatGasLiquidTAtom::compute_peratom()
 {
   invoked_peratom = update->ntimestep;
-  if (atom->nmax > nmax) {
-    memory->destroy(temperature);
-    nmax = atom->nmax;
-    memory->create(temperature, nmax, "sph/heatgasliquid/t/atom:temperature");
-    vector_atom = temperature;
-  }
+  grow_per_atom(this, lmp, nmax, temperature, "sph/heatgasliquid/t/atom:temperature");
   DmpHeatGasLiquid *core = heatgasliquid_core();
   DmpError err;
   if (!dmp_compute_heatgasliquid_t_atom(core, atom->nlocal, atom->mask, groupbit, atom->type, atom->esph, atom->mass,

@@ -1,6 +1,8 @@
 // lammps-dmp: plumbing of compute sph/nasg/atom; the values come from rust/sph/pair.rs.
 #include "compute_sph_nasg_atom.h"
 
+#include "dmp_shim.h"
+
 #include "atom.h"
 #include "error.h"
 #include "force.h"
@@ -18,12 +20,8 @@ static const char *const LABEL = "compute sph/nasg/atom";
 ComputeSPHNasgAtom::ComputeSPHNasgAtom(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), nmax(0), values(nullptr)
 {
-  if (narg != 3)
-    error->all(FLERR, std::string(LABEL) + ": expects no arguments after the group (compute ID group " +
-                          arg[2] + "), got " + std::to_string(narg - 3));
-  if (!atom->rho_flag || !atom->esph_flag)
-    error->all(FLERR, std::string(LABEL) + " requires atom_style sph (or hybrid with sph): the atom style has no " +
-                          (atom->rho_flag ? "esph" : atom->esph_flag ? "rho" : "rho esph"));
+  require_no_args_after_group(lmp, "compute", narg, arg);
+  require_sph_atom_style(lmp, LABEL, SPH_RHO | SPH_ESPH);
   peratom_flag = 1;
   size_peratom_cols = 2;
 }
@@ -49,22 +47,17 @@ DmpPair *ComputeSPHNasgAtom::nasg_pair()
 void ComputeSPHNasgAtom::init()
 {
   nasg_pair();
-  if (!atom->mass) error->all(FLERR, std::string(LABEL) + " requires per-type masses");
+  require_per_type_masses(lmp, LABEL);
 }
 
 void ComputeSPHNasgAtom::compute_peratom()
 {
   invoked_peratom = update->ntimestep;
-  if (atom->nmax > nmax) {
-    memory->destroy(values);
-    nmax = atom->nmax;
-    memory->create(values, nmax, 2, "sph/nasg/atom:values");
-    array_atom = values;
-  }
+  grow_per_atom(this, lmp, nmax, values, 2, "sph/nasg/atom:values");
   DmpPair *core = nasg_pair();
   DmpError err;
   if (!dmp_compute_nasg_atom(core, atom->nlocal, atom->mask, groupbit, atom->type, atom->rho, atom->esph, atom->mass,
-                             atom->ntypes, values ? values[0] : nullptr, &err))
+                             atom->ntypes, first(values), &err))
     error->one(FLERR, err.text);
 }
 

@@ -3,12 +3,15 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "compute.h"
 #include "error.h"
 #include "fix.h"
 #include "force.h"
 #include "modify.h"
 #include "lammps.h"
+#include "memory.h"
 #include "neigh_list.h"
+#include "pair.h"
 #include "update.h"
 
 #include <climits>
@@ -21,8 +24,6 @@
 using namespace LAMMPS_NS;
 
 namespace dmp {
-
-static double *first(double **a) { return a ? a[0] : nullptr; }
 
 DmpAtoms atoms_view(Atom *atom)
 {
@@ -47,6 +48,18 @@ DmpAtoms atoms_view(Atom *atom)
 DmpNeighList neigh_view(NeighList *list)
 {
   return {list->inum, list->ilist, list->numneigh, list->firstneigh};
+}
+
+DmpBondAtoms bond_atoms_view(Atom *atom)
+{
+  DmpBondAtoms a;
+  a.nlocal = atom->nlocal;
+  a.nall = atom->nlocal + atom->nghost;
+  a.x = first(atom->x);
+  a.v = first(atom->v);
+  a.f = first(atom->f);
+  a.tag = atom->tag;
+  return a;
 }
 
 DmpIntegrate integrate_view(Atom *atom, int nlocal, int groupbit, double dtf, double dtv, double dth)
@@ -76,17 +89,70 @@ DmpIntegrate integrate_view(Atom *atom, int nlocal, int groupbit, double dtf, do
   return a;
 }
 
-void require_sph_atom_style(LAMMPS *lmp, const char *style, bool need_vest, bool need_cv)
+void require_sph_atom_style(LAMMPS *lmp, const std::string &style, int fields)
 {
   Atom *atom = lmp->atom;
   std::string missing;
-  if (!atom->rho_flag) missing += " rho";
-  if (!atom->esph_flag) missing += " esph";
-  if (need_vest && !atom->vest_flag) missing += " vest";
-  if (need_cv && !atom->cv_flag) missing += " cv";
-  if (!missing.empty())
-    lmp->error->all(FLERR, std::string(style) + " requires atom_style sph (or hybrid with sph): " +
-                               "the atom style has no" + missing);
+  if ((fields & SPH_RHO) && !atom->rho_flag) missing += " rho";
+  if ((fields & SPH_ESPH) && !atom->esph_flag) missing += " esph";
+  if ((fields & SPH_VEST) && !atom->vest_flag) missing += " vest";
+  if ((fields & SPH_CV) && !atom->cv_flag) missing += " cv";
+  if (missing.empty()) return;
+  // the temperature computes, which read esph and cv only, have always said "esph and cv"
+  if (missing == " esph cv") missing = " esph and cv";
+  lmp->error->all(FLERR, style + " requires atom_style sph (or hybrid with sph): the atom style has no" + missing);
+}
+
+void require_per_type_masses(LAMMPS *lmp, const std::string &style)
+{
+  if (!lmp->atom->mass) lmp->error->all(FLERR, style + " requires per-type masses");
+}
+
+std::string style_label(const char *kind, char **arg)
+{
+  return std::string(kind) + " " + arg[2];
+}
+
+void require_no_args_after_group(LAMMPS *lmp, const char *kind, int narg, char **arg)
+{
+  if (narg == 3) return;
+  lmp->error->all(FLERR, style_label(kind, arg) + ": expects no arguments after the group (" + kind + " ID group " +
+                             arg[2] + "), got " + std::to_string(narg - 3));
+}
+
+void grow_per_atom(Compute *compute, LAMMPS *lmp, int &nmax, double *&values, const char *name)
+{
+  if (lmp->atom->nmax <= nmax) return;
+  lmp->memory->destroy(values);
+  nmax = lmp->atom->nmax;
+  lmp->memory->create(values, nmax, name);
+  compute->vector_atom = values;
+}
+
+void grow_per_atom(Compute *compute, LAMMPS *lmp, int &nmax, double **&values, int cols, const char *name)
+{
+  if (lmp->atom->nmax <= nmax) return;
+  lmp->memory->destroy(values);
+  nmax = lmp->atom->nmax;
+  lmp->memory->create(values, nmax, cols, name);
+  compute->array_atom = values;
+}
+
+void allocate_pair_arrays(Pair *pair, LAMMPS *lmp)
+{
+  int n = lmp->atom->ntypes;
+  lmp->memory->create(pair->setflag, n + 1, n + 1, "pair:setflag");
+  lmp->memory->create(pair->cutsq, n + 1, n + 1, "pair:cutsq");
+  for (int i = 0; i <= n; i++)
+    for (int j = 0; j <= n; j++) pair->setflag[i][j] = 0, pair->cutsq[i][j] = 0.0;
+  pair->allocated = 1;
+}
+
+void free_pair_arrays(Pair *pair, LAMMPS *lmp)
+{
+  if (!pair->allocated) return;
+  lmp->memory->destroy(pair->setflag);
+  lmp->memory->destroy(pair->cutsq);
 }
 
 void require_mass_length_time_units(LAMMPS *lmp, const char *style)
@@ -127,6 +193,12 @@ void check_outcome(LAMMPS *lmp, bool ok, const DmpError &err, bool same_everywhe
     error_all_if_any(lmp, ok, err);
   else if (!ok)
     lmp->error->all(FLERR, err.text);
+}
+
+void report_dt_check(LAMMPS *lmp, int outcome, const DmpError &warning, const DmpError &err)
+{
+  check_outcome(lmp, outcome >= 0, err);
+  if (outcome == 1 && lmp->comm->me == 0) lmp->error->warning(FLERR, warning.text);
 }
 
 // A screen for an instance that has none (-screen none): lines that start with "ERROR" go to

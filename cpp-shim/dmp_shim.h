@@ -6,17 +6,25 @@
 
 #include "dmp_core.h"
 
+#include <string>
+
 namespace LAMMPS_NS {
 class LAMMPS;
 class Atom;
 class NeighList;
+class Pair;
+class Compute;
 }
 
 namespace dmp {
 
+// The first row of a LAMMPS 2D array (`x[0]`: the contiguous nmax × 3 block), null for none.
+inline double *first(double **a) { return a ? a[0] : nullptr; }
+
 // Views of LAMMPS' per-atom arrays for one call into Rust.
 DmpAtoms atoms_view(LAMMPS_NS::Atom *atom);
 DmpNeighList neigh_view(LAMMPS_NS::NeighList *list);
+DmpBondAtoms bond_atoms_view(LAMMPS_NS::Atom *atom);
 DmpIntegrate integrate_view(LAMMPS_NS::Atom *atom, int nlocal, int groupbit, double dtf, double dtv,
                             double dth);
 
@@ -24,8 +32,35 @@ DmpIntegrate integrate_view(LAMMPS_NS::Atom *atom, int nlocal, int groupbit, dou
 // Returns the number of registry entries made.
 int register_styles(LAMMPS_NS::LAMMPS *lmp);
 
-// Names the style when the atom style lacks SPH fields (rho, esph, ...).
-void require_sph_atom_style(LAMMPS_NS::LAMMPS *lmp, const char *style, bool need_vest, bool need_cv);
+// The per-atom SPH fields a style reads, for require_sph_atom_style.
+enum SphField { SPH_RHO = 1, SPH_ESPH = 2, SPH_VEST = 4, SPH_CV = 8 };
+
+// Names the style and the missing fields when the atom style lacks SPH fields the style reads
+// (`fields`, SphField bits): "<style> requires atom_style sph (or hybrid with sph): the atom
+// style has no rho esph".
+void require_sph_atom_style(LAMMPS_NS::LAMMPS *lmp, const std::string &style, int fields);
+
+// Names the style when the atom style has per-atom masses only (atom->mass is not allocated).
+void require_per_type_masses(LAMMPS_NS::LAMMPS *lmp, const std::string &style);
+
+// "fix sph", "compute meso/rho/atom": a fix or compute style as the deck named it
+// (`kind` "fix" or "compute", arg[2] of its constructor).
+std::string style_label(const char *kind, char **arg);
+
+// For fix and compute styles that take nothing after `ID group style`: an error naming the
+// style otherwise.
+void require_no_args_after_group(LAMMPS_NS::LAMMPS *lmp, const char *kind, int narg, char **arg);
+
+// A per-atom compute's values for LAMMPS' atom->nmax atoms, made anew when nmax grew (`nmax`
+// the size they have), and set as the compute's vector_atom (or, nmax × cols, array_atom).
+void grow_per_atom(LAMMPS_NS::Compute *compute, LAMMPS_NS::LAMMPS *lmp, int &nmax, double *&values, const char *name);
+void grow_per_atom(LAMMPS_NS::Compute *compute, LAMMPS_NS::LAMMPS *lmp, int &nmax, double **&values, int cols,
+                   const char *name);
+
+// A pair style's setflag and cutsq, (ntypes+1)², all 0: Pair::init() or pair_style hybrid fill
+// in the cutoffs of the pairs the style computes; `allocated` is set. Freed by free_pair_arrays.
+void allocate_pair_arrays(LAMMPS_NS::Pair *pair, LAMMPS_NS::LAMMPS *lmp);
+void free_pair_arrays(LAMMPS_NS::Pair *pair, LAMMPS_NS::LAMMPS *lmp);
 
 // Names the style and the unit system when LAMMPS' force and energy conversions are not 1
 // (units real, metal, electron): the SPH pressure forces are in mass-length-time units.
@@ -46,7 +81,11 @@ void error_all_if_any(LAMMPS_NS::LAMMPS *lmp, bool ok, const DmpError &err);
 // input (settings, coeff, init), so a failure is every rank's: error->all. Otherwise (per-atom
 // work, which every rank does) the ranks agree first, through error_all_if_any, so that the
 // error is collective and rank 0's log keeps what it wrote. Every rank must call it.
-void check_outcome(LAMMPS_NS::LAMMPS *lmp, bool ok, const DmpError &err, bool same_everywhere);
+void check_outcome(LAMMPS_NS::LAMMPS *lmp, bool ok, const DmpError &err, bool same_everywhere = true);
+
+// The end of a time-step check in Rust (dmp_*_dt_check, every rank with the same input):
+// error->all on failure (-1), the warning from rank 0 when the check gave one (1).
+void report_dt_check(LAMMPS_NS::LAMMPS *lmp, int outcome, const DmpError &warning, const DmpError &err);
 
 // For an instance without a screen (-screen none): a screen that passes ERROR lines to stderr
 // and drops the rest. Returns 1 if installed, 0 if the instance has a screen, -1 on failure.

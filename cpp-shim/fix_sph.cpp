@@ -20,16 +20,11 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 using namespace dmp;
 
-enum { SETUP = 0, INITIAL = 1, FINAL = 2, STATIONARY_HALF = 3, CHECK_MOVING = 8, CHECK_STATIONARY = 9 };
-
 FixSPH::FixSPH(LAMMPS *lmp, int narg, char **arg, bool stationary_) :
     Fix(lmp, narg, arg), stationary(stationary_), warned_twice(false), dtv(0.0), dtf(0.0)
 {
-  std::string label = std::string("fix ") + arg[2];
-  if (narg != 3)
-    error->all(FLERR, label + ": expects no arguments after the group (fix ID group " + arg[2] +
-                          "), got " + std::to_string(narg - 3));
-  require_sph_atom_style(lmp, label.c_str(), !stationary, false);
+  require_no_args_after_group(lmp, "fix", narg, arg);
+  require_sph_atom_style(lmp, style_label("fix", arg), SPH_RHO | SPH_ESPH | (stationary ? 0 : SPH_VEST));
   time_integrate = stationary ? 0 : 1;
   comm_forward = 3;    // vest
 }
@@ -79,7 +74,7 @@ void FixSPH::reset_dt()
   dtf = 0.5 * update->dt * force->ftm2v;
 }
 
-void FixSPH::stage(int which)
+void FixSPH::stage(DmpFixStage which)
 {
   int nlocal = atom->nlocal;
   if (igroup == atom->firstgroup) nlocal = atom->nfirst;
@@ -92,7 +87,7 @@ void FixSPH::stage(int which)
   DmpError err;
   bool ok = dmp_fix_sph(which, &view, &err);
   // the first half step of fix sph checks nothing (its inputs were checked the stage before)
-  if (which == INITIAL) {
+  if (which == DmpFixStage_Initial) {
     if (!ok) error->one(FLERR, err.text);
     return;
   }
@@ -105,7 +100,7 @@ void FixSPH::stage(int which)
 void FixSPH::setup_pre_force(int)
 {
   if (stationary) return;
-  stage(SETUP);
+  stage(DmpFixStage_Setup);
   compat::forward_comm(comm, this);
 }
 
@@ -113,27 +108,28 @@ void FixSPH::setup_pre_force(int)
 // at step 0 of the run, not by the first step that integrates it.
 void FixSPH::setup(int)
 {
-  stage(stationary ? CHECK_STATIONARY : CHECK_MOVING);
+  stage(stationary ? DmpFixStage_CheckStationary : DmpFixStage_CheckMoving);
 }
 
 int FixSPH::pack_forward_comm(int n, int *list, double *buf, int, int *)
 {
-  return dmp_pack(n, list, atom->vest ? atom->vest[0] : nullptr, 3, atom->nlocal + atom->nghost, buf);
+  return dmp_pack(n, list, first(atom->vest), 3, atom->nlocal + atom->nghost, buf);
 }
 
-void FixSPH::unpack_forward_comm(int n, int first, double *buf)
+void FixSPH::unpack_forward_comm(int n, int first_atom, double *buf)
 {
-  dmp_unpack(n, first, buf, 3, atom->vest ? atom->vest[0] : nullptr);
+  if (dmp_unpack(n, first_atom, buf, 3, first(atom->vest)) < 0)
+    error->one(FLERR, "fix sph: lammps-dmp internal error: forward communication of vest without vest");
 }
 
 void FixSPH::initial_integrate(int)
 {
-  stage(stationary ? STATIONARY_HALF : INITIAL);
+  stage(stationary ? DmpFixStage_StationaryHalf : DmpFixStage_Initial);
 }
 
 void FixSPH::final_integrate()
 {
-  stage(stationary ? STATIONARY_HALF : FINAL);
+  stage(stationary ? DmpFixStage_StationaryHalf : DmpFixStage_Final);
 }
 
 Fix *dmp::create_fix_sph(LAMMPS *lmp, int narg, char **arg)

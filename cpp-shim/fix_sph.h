@@ -3,6 +3,7 @@
 #ifndef DMP_FIX_SPH_H
 #define DMP_FIX_SPH_H
 
+#include "dmp_core.h"
 #include "fix.h"
 
 namespace dmp {
@@ -24,7 +25,7 @@ class FixSPH : public LAMMPS_NS::Fix {
   bool stationary;
   bool warned_twice;
   double dtv, dtf;
-  void stage(int which);
+  void stage(DmpFixStage which);
   void warn_integrated_twice();
 };
 

@@ -30,11 +30,8 @@ bool is_sph_stationary(const Fix *f)
 
 FixSPHFullStationary::FixSPHFullStationary(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg)
 {
-  std::string label = std::string("fix ") + arg[2];
-  if (narg != 3)
-    error->all(FLERR, label + ": expects no arguments after the group (fix ID group " + arg[2] +
-                          "), got " + std::to_string(narg - 3));
-  require_sph_atom_style(lmp, label.c_str(), true, false);
+  require_no_args_after_group(lmp, "fix", narg, arg);
+  require_sph_atom_style(lmp, style_label("fix", arg), SPH_RHO | SPH_ESPH | SPH_VEST);
 }
 
 // A group member that another fix moves or heats would not stay put: refuse it, naming the

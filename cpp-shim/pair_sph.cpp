@@ -20,7 +20,7 @@
 using namespace LAMMPS_NS;
 using namespace dmp;
 
-PairSPH::PairSPH(LAMMPS *lmp, int kind_, const char *name_) :
+PairSPH::PairSPH(LAMMPS *lmp, DmpPairKind kind_, const char *name_) :
     Pair(lmp), core(dmp_pair_new(kind_)), kind(kind_), name(name_)
 {
   restartinfo = 0;    // like upstream: coefficients are not stored in restart files
@@ -31,51 +31,30 @@ PairSPH::PairSPH(LAMMPS *lmp, int kind_, const char *name_) :
 PairSPH::~PairSPH()
 {
   dmp_pair_free(core);
-  if (allocated) {
-    memory->destroy(setflag);
-    memory->destroy(cutsq);
-  }
-}
-
-void PairSPH::check(bool ok, const DmpError &err, bool all)
-{
-  check_outcome(lmp, ok, err, all);
-}
-
-void PairSPH::allocate()
-{
-  allocated = 1;
-  int n = atom->ntypes;
-  memory->create(setflag, n + 1, n + 1, "pair:setflag");
-  for (int i = 0; i <= n; i++)
-    for (int j = 0; j <= n; j++) setflag[i][j] = 0;
-  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
-  // Pair::init() or pair_style hybrid fill in the pairs this style computes; the rest stay 0
-  for (int i = 0; i <= n; i++)
-    for (int j = 0; j <= n; j++) cutsq[i][j] = 0.0;
+  free_pair_arrays(this, lmp);
 }
 
 void PairSPH::settings(int narg, char **arg)
 {
   DmpError err;
-  check(dmp_pair_settings(core, narg, arg, &err), err);
+  check_outcome(lmp, dmp_pair_settings(core, narg, arg, &err), err);
 }
 
 void PairSPH::coeff(int narg, char **arg)
 {
-  if (!allocated) allocate();
+  if (!allocated) allocate_pair_arrays(this, lmp);
   DmpError err;
-  check(dmp_pair_coeff(core, atom->ntypes, narg, arg, setflag[0], &err), err);
+  check_outcome(lmp, dmp_pair_coeff(core, atom->ntypes, narg, arg, setflag[0], &err), err);
 }
 
 void PairSPH::init_style()
 {
-  bool heat = (kind == HEATCONDUCTION);
-  require_sph_atom_style(lmp, name, !heat, kind == LJ);
+  bool heat = (kind == DmpPairKind_HeatConduction);
+  require_sph_atom_style(lmp, name, SPH_RHO | SPH_ESPH | (heat ? 0 : SPH_VEST) | (kind == DmpPairKind_Lj ? SPH_CV : 0));
   if (!heat) require_mass_length_time_units(lmp, name);
-  if (!atom->mass) error->all(FLERR, std::string(name) + " requires per-type masses");
+  require_per_type_masses(lmp, name);
   DmpError err;
-  check(dmp_pair_init(core, viscosity_rules_at_init(lmp), &err), err);
+  check_outcome(lmp, dmp_pair_init(core, viscosity_rules_at_init(lmp), &err), err);
   compat::request_neighbor_list(this, neighbor, instance_me);
   check_timestep();
 }
@@ -88,12 +67,11 @@ void PairSPH::check_timestep()
   std::vector<double> local(n), global(n);
   DmpAtoms a = atoms_view(atom);
   DmpError err, warning;
-  check(dmp_pair_type_stats(core, &a, local.data(), &err), err, false);
+  check_outcome(lmp, dmp_pair_type_stats(core, &a, local.data(), &err), err, false);
   MPI_Allreduce(local.data(), global.data(), n, MPI_DOUBLE, MPI_MAX, world);
   double dt = time_step_is_adaptive(lmp) ? -1.0 : update->dt;
   int warned = dmp_pair_dt_check(core, atom->ntypes, global.data(), dt, domain->dimension, &warning, &err);
-  check(warned >= 0, err);
-  if (warned == 1 && comm->me == 0) error->warning(FLERR, warning.text);
+  report_dt_check(lmp, warned, warning, err);
 }
 
 void *PairSPH::extract(const char *str, int &dim)
@@ -106,7 +84,7 @@ double PairSPH::init_one(int i, int j)
 {
   DmpError err;
   double cut = 0.0;
-  check(dmp_pair_init_one(core, i, j, &cut, &err), err);
+  check_outcome(lmp, dmp_pair_init_one(core, i, j, &cut, &err), err);
   return cut;
 }
 
@@ -117,6 +95,6 @@ void PairSPH::compute(int eflag, int vflag)
   DmpNeighList l = neigh_view(list);
   DmpVirial v = {vflag_global ? virial : nullptr, (vflag_atom && vatom) ? vatom[0] : nullptr};
   DmpError err;
-  check(dmp_pair_compute(core, &a, &l, cutsq[0], domain->dimension, force->newton_pair, &v, &err), err, false);
+  check_outcome(lmp, dmp_pair_compute(core, &a, &l, cutsq[0], domain->dimension, force->newton_pair, &v, &err), err, false);
   if (vflag_fdotr) virial_fdotr_compute();
 }

@@ -1,6 +1,6 @@
 // lammps-dmp: the SPH force and heat pair styles sph/taitwater, sph/taitwater/morris,
 // sph/idealgas, sph/lj, sph/heatconduction and sph/nasgliquid. They share all their LAMMPS plumbing, so one
-// class serves them; which physics runs is the Rust core's choice (DmpPair's kind).
+// class serves them; which physics runs is the Rust core's choice (its DmpPairKind).
 #ifndef DMP_PAIR_SPH_H
 #define DMP_PAIR_SPH_H
 
@@ -9,19 +9,9 @@
 
 namespace dmp {
 
-enum PairKindCode {
-  TAITWATER = 0,
-  TAITWATER_MORRIS = 1,
-  IDEALGAS = 2,
-  LJ = 3,
-  RHOSUM = 4,
-  HEATCONDUCTION = 5,
-  NASGLIQUID = 6
-};
-
 class PairSPH : public LAMMPS_NS::Pair {
  public:
-  PairSPH(LAMMPS_NS::LAMMPS *lmp, int kind, const char *name);
+  PairSPH(LAMMPS_NS::LAMMPS *lmp, DmpPairKind kind, const char *name);
   ~PairSPH() override;
   void compute(int eflag, int vflag) override;
   void settings(int narg, char **arg) override;
@@ -33,10 +23,8 @@ class PairSPH : public LAMMPS_NS::Pair {
 
  protected:
   DmpPair *core;
-  int kind;
+  DmpPairKind kind;
   const char *name;    // "pair_style sph/..."
-  void allocate();
-  void check(bool ok, const DmpError &err, bool all = true);
   void check_timestep();
 };
 

@@ -37,48 +37,29 @@ PairSPHHeatGasLiquid::PairSPHHeatGasLiquid(LAMMPS *lmp) : Pair(lmp), core(dmp_he
 PairSPHHeatGasLiquid::~PairSPHHeatGasLiquid()
 {
   dmp_heatgasliquid_free(core);
-  if (allocated) {
-    memory->destroy(setflag);
-    memory->destroy(cutsq);
-  }
-}
-
-void PairSPHHeatGasLiquid::check(bool ok, const DmpError &err, bool all)
-{
-  check_outcome(lmp, ok, err, all);
-}
-
-void PairSPHHeatGasLiquid::allocate()
-{
-  allocated = 1;
-  int n = atom->ntypes;
-  memory->create(setflag, n + 1, n + 1, "pair:setflag");
-  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
-  // Pair::init() or pair_style hybrid fill in the pairs this style computes; the rest stay 0
-  for (int i = 0; i <= n; i++)
-    for (int j = 0; j <= n; j++) setflag[i][j] = 0, cutsq[i][j] = 0.0;
+  free_pair_arrays(this, lmp);
 }
 
 void PairSPHHeatGasLiquid::settings(int narg, char **arg)
 {
   // pair_style may come before the box: the type ranges are then checked at pair_coeff
   DmpError err;
-  check(dmp_heatgasliquid_settings(core, domain->box_exist ? atom->ntypes : 0, narg, arg, &err), err);
+  check_outcome(lmp, dmp_heatgasliquid_settings(core, domain->box_exist ? atom->ntypes : 0, narg, arg, &err), err);
 }
 
 void PairSPHHeatGasLiquid::coeff(int narg, char **arg)
 {
-  if (!allocated) allocate();
+  if (!allocated) allocate_pair_arrays(this, lmp);
   DmpError err;
-  check(dmp_heatgasliquid_coeff(core, atom->ntypes, narg, arg, setflag[0], &err), err);
+  check_outcome(lmp, dmp_heatgasliquid_coeff(core, atom->ntypes, narg, arg, setflag[0], &err), err);
 }
 
 void PairSPHHeatGasLiquid::init_style()
 {
-  require_sph_atom_style(lmp, NAME, false, false);
-  if (!atom->mass) error->all(FLERR, std::string(NAME) + " requires per-type masses");
+  require_sph_atom_style(lmp, NAME, SPH_RHO | SPH_ESPH);
+  require_per_type_masses(lmp, NAME);
   DmpError err;
-  check(dmp_heatgasliquid_init(core, &err), err);
+  check_outcome(lmp, dmp_heatgasliquid_init(core, &err), err);
   compat::request_neighbor_list(this, neighbor, instance_me);
   check_timestep();
 }
@@ -92,19 +73,18 @@ void PairSPHHeatGasLiquid::check_timestep()
   std::vector<double> local(n1), global(n1);
   DmpAtoms a = atoms_view(atom);
   DmpError err, warning;
-  check(dmp_heatgasliquid_rho_min(core, &a, local.data(), &err), err, false);
+  check_outcome(lmp, dmp_heatgasliquid_rho_min(core, &a, local.data(), &err), err, false);
   MPI_Allreduce(local.data(), global.data(), n1, MPI_DOUBLE, MPI_MIN, world);
   int warned = dmp_heatgasliquid_dt_check(core, atom->ntypes, global.data(), atom->mass, update->dt,
                                           domain->dimension, &warning, &err);
-  check(warned >= 0, err);
-  if (warned == 1 && comm->me == 0) error->warning(FLERR, warning.text);
+  report_dt_check(lmp, warned, warning, err);
 }
 
 double PairSPHHeatGasLiquid::init_one(int i, int j)
 {
   DmpError err;
   double cut = 0.0;
-  check(dmp_heatgasliquid_init_one(core, i, j, &cut, &err), err);
+  check_outcome(lmp, dmp_heatgasliquid_init_one(core, i, j, &cut, &err), err);
   return cut;
 }
 
@@ -114,5 +94,5 @@ void PairSPHHeatGasLiquid::compute(int eflag, int vflag)
   DmpAtoms a = atoms_view(atom);
   DmpNeighList l = neigh_view(list);
   DmpError err;
-  check(dmp_heatgasliquid_compute(core, &a, &l, cutsq[0], domain->dimension, force->newton_pair, &err), err, false);
+  check_outcome(lmp, dmp_heatgasliquid_compute(core, &a, &l, cutsq[0], domain->dimension, force->newton_pair, &err), err, false);
 }

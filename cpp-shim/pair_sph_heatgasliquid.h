@@ -21,8 +21,6 @@ class PairSPHHeatGasLiquid : public LAMMPS_NS::Pair {
 
  protected:
   DmpHeatGasLiquid *core;
-  void allocate();
-  void check(bool ok, const DmpError &err, bool all = true);
   void check_timestep();
 };
 

@@ -30,7 +30,7 @@ struct HybridPeek : public PairHybrid {
 };
 }    // namespace
 
-PairSPHRhoSum::PairSPHRhoSum(LAMMPS *lmp) : PairSPH(lmp, RHOSUM, "pair_style sph/rhosum"), frozen(0), warned_order(false)
+PairSPHRhoSum::PairSPHRhoSum(LAMMPS *lmp) : PairSPH(lmp, DmpPairKind_RhoSum, "pair_style sph/rhosum"), frozen(0), warned_order(false)
 {
   comm_forward = 1;
   comm_reverse = 1;
@@ -38,10 +38,10 @@ PairSPHRhoSum::PairSPHRhoSum(LAMMPS *lmp) : PairSPH(lmp, RHOSUM, "pair_style sph
 
 void PairSPHRhoSum::init_style()
 {
-  if (!atom->rho_flag) error->all(FLERR, std::string(name) + " requires atom_style sph (or hybrid with sph): the atom style has no rho");
-  if (!atom->mass) error->all(FLERR, std::string(name) + " requires per-type masses");
+  require_sph_atom_style(lmp, name, SPH_RHO);
+  require_per_type_masses(lmp, name);
   DmpError err;
-  check(dmp_pair_init(core, nullptr, &err), err);
+  check_outcome(lmp, dmp_pair_init(core, nullptr, &err), err);
   frozen = fullstationary_groupbits(lmp);
   compat::request_neighbor_list(this, neighbor, instance_me);
   warn_if_listed_late();
@@ -77,7 +77,7 @@ void PairSPHRhoSum::compute(int eflag, int vflag)
   int newton = force->newton_pair;
   int did = dmp_pair_rho_sum(core, &a, &l, cutsq[0], domain->dimension, newton, update->ntimestep, atom->mask,
                              frozen, &err);
-  check(did >= 0, err, false);
+  check_outcome(lmp, did >= 0, err, false);
   if (!did) return;
   if (newton) compat::reverse_comm(comm, this);
   compat::forward_comm(comm, this);
@@ -102,5 +102,6 @@ int PairSPHRhoSum::pack_forward_comm(int n, int *list, double *buf, int, int *)
 
 void PairSPHRhoSum::unpack_forward_comm(int n, int first, double *buf)
 {
-  dmp_unpack(n, first, buf, 1, atom->rho);
+  if (dmp_unpack(n, first, buf, 1, atom->rho) < 0)
+    error->one(FLERR, std::string(name) + ": lammps-dmp internal error: forward communication of rho without rho");
 }

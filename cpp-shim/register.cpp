@@ -43,43 +43,45 @@ using namespace dmp;
 
 namespace {
 
-template <int KIND> Pair *create_pair(LAMMPS *lmp);
-template <> Pair *create_pair<TAITWATER>(LAMMPS *lmp) { return new PairSPH(lmp, TAITWATER, "pair_style sph/taitwater"); }
-template <> Pair *create_pair<TAITWATER_MORRIS>(LAMMPS *lmp) { return new PairSPH(lmp, TAITWATER_MORRIS, "pair_style sph/taitwater/morris"); }
-template <> Pair *create_pair<IDEALGAS>(LAMMPS *lmp) { return new PairSPH(lmp, IDEALGAS, "pair_style sph/idealgas"); }
-template <> Pair *create_pair<LJ>(LAMMPS *lmp) { return new PairSPH(lmp, LJ, "pair_style sph/lj"); }
-template <> Pair *create_pair<RHOSUM>(LAMMPS *lmp) { return new PairSPHRhoSum(lmp); }
-template <> Pair *create_pair<HEATCONDUCTION>(LAMMPS *lmp) { return new PairSPH(lmp, HEATCONDUCTION, "pair_style sph/heatconduction"); }
-template <> Pair *create_pair<NASGLIQUID>(LAMMPS *lmp) { return new PairSPH(lmp, NASGLIQUID, "pair_style sph/nasgliquid"); }
+template <DmpPairKind KIND> Pair *create_pair(LAMMPS *lmp);
+template <> Pair *create_pair<DmpPairKind_TaitWater>(LAMMPS *lmp) { return new PairSPH(lmp, DmpPairKind_TaitWater, "pair_style sph/taitwater"); }
+template <> Pair *create_pair<DmpPairKind_TaitWaterMorris>(LAMMPS *lmp) { return new PairSPH(lmp, DmpPairKind_TaitWaterMorris, "pair_style sph/taitwater/morris"); }
+template <> Pair *create_pair<DmpPairKind_IdealGas>(LAMMPS *lmp) { return new PairSPH(lmp, DmpPairKind_IdealGas, "pair_style sph/idealgas"); }
+template <> Pair *create_pair<DmpPairKind_Lj>(LAMMPS *lmp) { return new PairSPH(lmp, DmpPairKind_Lj, "pair_style sph/lj"); }
+template <> Pair *create_pair<DmpPairKind_RhoSum>(LAMMPS *lmp) { return new PairSPHRhoSum(lmp); }
+template <> Pair *create_pair<DmpPairKind_HeatConduction>(LAMMPS *lmp) { return new PairSPH(lmp, DmpPairKind_HeatConduction, "pair_style sph/heatconduction"); }
+template <> Pair *create_pair<DmpPairKind_NasgLiquid>(LAMMPS *lmp) { return new PairSPH(lmp, DmpPairKind_NasgLiquid, "pair_style sph/nasgliquid"); }
 
-struct PairEntry { const char *name; Force::PairCreator create; };
-const PairEntry pairs[] = {
-    {"sph/taitwater", &create_pair<TAITWATER>},
-    {"sph/taitwater/morris", &create_pair<TAITWATER_MORRIS>},
-    {"sph/idealgas", &create_pair<IDEALGAS>},
-    {"sph/lj", &create_pair<LJ>},
-    {"sph/rhosum", &create_pair<RHOSUM>},
-    {"sph/heatconduction", &create_pair<HEATCONDUCTION>},
-    {"sph/heatgasliquid", &create_pair_sph_heatgasliquid},
-    {"sph/nasgliquid", &create_pair<NASGLIQUID>},
+// One style: its name, its pre-2020 `meso` alias (null: none, for styles newer than the
+// rename) and its creator, of the type of its kind's registry.
+template <class Creator> struct Entry {
+  const char *name, *alias;
+  Creator create;
 };
 
-struct BondEntry { const char *name; Force::BondCreator create; };
-const BondEntry bonds[] = {
-    {"kv", &create_bond_kv},
+// The tables of styles, one per kind: a new style is one line here.
+const Entry<Force::PairCreator> pairs[] = {
+    {"sph/taitwater", nullptr, &create_pair<DmpPairKind_TaitWater>},
+    {"sph/taitwater/morris", nullptr, &create_pair<DmpPairKind_TaitWaterMorris>},
+    {"sph/idealgas", nullptr, &create_pair<DmpPairKind_IdealGas>},
+    {"sph/lj", nullptr, &create_pair<DmpPairKind_Lj>},
+    {"sph/rhosum", nullptr, &create_pair<DmpPairKind_RhoSum>},
+    {"sph/heatconduction", nullptr, &create_pair<DmpPairKind_HeatConduction>},
+    {"sph/heatgasliquid", nullptr, &create_pair_sph_heatgasliquid},
+    {"sph/nasgliquid", nullptr, &create_pair<DmpPairKind_NasgLiquid>},
 };
 
-// fixes and computes, each under its name and its pre-2020 `meso` alias (null: none, for
-// styles that are newer than the rename)
-struct FixEntry { const char *name, *alias; Modify::FixCreator create; };
-const FixEntry fixes[] = {
+const Entry<Force::BondCreator> bonds[] = {
+    {"kv", nullptr, &create_bond_kv},
+};
+
+const Entry<Modify::FixCreator> fixes[] = {
     {"sph", "meso", &create_fix_sph},
     {"sph/stationary", "meso/stationary", &create_fix_sph_stationary},
     {"sph/fullstationary", "meso/fullstationary", &create_fix_sph_fullstationary},
 };
 
-struct ComputeEntry { const char *name, *alias; Modify::ComputeCreator create; };
-const ComputeEntry computes[] = {
+const Entry<Modify::ComputeCreator> computes[] = {
     {"sph/rho/atom", "meso/rho/atom", &create_compute_sph_rho_atom},
     {"sph/e/atom", "meso/e/atom", &create_compute_sph_e_atom},
     {"sph/t/atom", "meso/t/atom", &create_compute_sph_t_atom},
@@ -88,10 +90,58 @@ const ComputeEntry computes[] = {
     {"sph/heatgasliquid/t/atom", nullptr, &create_compute_sph_heatgasliquid_t_atom},
 };
 
-struct CommandEntry { const char *name; Input::CommandCreator create; };
-const CommandEntry commands[] = {
-    {"viscosity", &create_viscosity_command},
+const Entry<Input::CommandCreator> commands[] = {
+    {"viscosity", nullptr, &create_viscosity_command},
 };
+
+// A kind of style: its name in LAMMPS' plugin API, the deck command that uses it (for
+// messages) and the plugin's description.
+struct Kind {
+  const char *plugin, *command, *info;
+};
+const Kind PAIR = {"pair", "pair_style", "lammps-dmp SPH pair style"};
+const Kind BOND = {"bond", "bond_style", "lammps-dmp Kelvin-Voigt bond style"};
+const Kind FIX = {"fix", "fix", "lammps-dmp SPH fix"};
+const Kind COMPUTE = {"compute", "compute", "lammps-dmp SPH compute"};
+const Kind COMMAND = {"command", "command", "lammps-dmp command"};
+
+// f(kind, name, create) for every name of every entry of `table`
+template <class Creator, size_t N, class F> void each_name(const Entry<Creator> (&table)[N], const Kind &kind, F &f)
+{
+  for (const auto &e : table)
+    for (const char *name : {e.name, e.alias})
+      if (name) f(kind, name, e.create);
+}
+
+// f(kind, name, create) for every style of the package under each of its names (PAIR,
+// "sph/taitwater", its creator): the one walk over the tables, for every way in.
+template <class F> void for_each_style(F f)
+{
+  each_name(pairs, PAIR, f);
+  each_name(bonds, BOND, f);
+  each_name(fixes, FIX, f);
+  each_name(computes, COMPUTE, f);
+  each_name(commands, COMMAND, f);
+}
+
+// the registry of the styles a creator makes
+Force::PairCreatorMap *registry(LAMMPS *lmp, Force::PairCreator) { return lmp->force->pair_map; }
+Force::BondCreatorMap *registry(LAMMPS *lmp, Force::BondCreator) { return lmp->force->bond_map; }
+Modify::FixCreatorMap *registry(LAMMPS *lmp, Modify::FixCreator) { return lmp->modify->fix_map; }
+Modify::ComputeCreatorMap *registry(LAMMPS *lmp, Modify::ComputeCreator) { return lmp->modify->compute_map; }
+Input::CommandCreatorMap *registry(LAMMPS *lmp, Input::CommandCreator) { return lmp->input->command_map; }
+
+// the creator in LAMMPS' plugin struct: factory1 makes a style from a LAMMPS*, factory2 also
+// takes the command's arguments (fixes, computes)
+template <class Style> void set_creator(lammpsplugin_t &p, Style *(*create)(LAMMPS *))
+{
+  p.creator.v1 = (lammpsplugin_factory1 *) create;
+}
+
+template <class Style> void set_creator(lammpsplugin_t &p, Style *(*create)(LAMMPS *, int, char **))
+{
+  p.creator.v2 = (lammpsplugin_factory2 *) create;
+}
 
 // The package's per-instance state (the `viscosity` laws) starts afresh when its styles enter
 // registries that do not hold them yet: a new instance (possibly at the address of a deleted
@@ -152,13 +202,9 @@ int dmp::register_styles(LAMMPS *lmp)
 {
   start_state_if_fresh(lmp);
   int n = register_atom_styles(lmp->atom);
-  for (const auto &p : pairs) enter(lmp->force->pair_map, "pair_style", p.name, p.create, n);
-  for (const auto &b : bonds) enter(lmp->force->bond_map, "bond_style", b.name, b.create, n);
-  for (const auto &f : fixes)
-    for (const char *name : {f.name, f.alias}) enter(lmp->modify->fix_map, "fix", name, f.create, n);
-  for (const auto &c : computes)
-    for (const char *name : {c.name, c.alias}) enter(lmp->modify->compute_map, "compute", name, c.create, n);
-  for (const auto &c : commands) enter(lmp->input->command_map, "command", c.name, c.create, n);
+  for_each_style([&](const Kind &kind, const char *name, auto create) {
+    enter(registry(lmp, create), kind.command, name, create, n);
+  });
   // a LAMMPS with the PLUGIN package keeps its own plugin command
   if (lmp->input->command_map->find("plugin") == lmp->input->command_map->end())
     enter(lmp->input->command_map, "command", "plugin", &create_plugin_command, n);
@@ -180,46 +226,13 @@ extern "C" void dmp_shim_plugin_init(void *lmp_, void *handle, void *regfunc_)
   p.version = LAMMPS_VERSION;
   p.author = "lammps-dmp developers";
   p.handle = handle;
-  p.style = "pair";
-  p.info = "lammps-dmp SPH pair style";
-  for (const auto &e : pairs) {
-    p.name = e.name;
-    p.creator.v1 = (lammpsplugin_factory1 *) e.create;
+  for_each_style([&](const Kind &kind, const char *name, auto create) {
+    p.style = kind.plugin;
+    p.name = name;
+    p.info = kind.info;
+    set_creator(p, create);
     (*regfunc)(&p, lmp);
-  }
-  p.style = "bond";
-  p.info = "lammps-dmp Kelvin-Voigt bond style";
-  for (const auto &e : bonds) {
-    p.name = e.name;
-    p.creator.v1 = (lammpsplugin_factory1 *) e.create;
-    (*regfunc)(&p, lmp);
-  }
-  p.style = "fix";
-  p.info = "lammps-dmp SPH fix";
-  for (const auto &e : fixes) {
-    for (const char *name : {e.name, e.alias}) {
-      p.name = name;
-      p.creator.v2 = (lammpsplugin_factory2 *) e.create;
-      (*regfunc)(&p, lmp);
-    }
-  }
-  p.style = "compute";
-  p.info = "lammps-dmp SPH compute";
-  for (const auto &e : computes) {
-    for (const char *name : {e.name, e.alias}) {
-      if (!name) continue;
-      p.name = name;
-      p.creator.v2 = (lammpsplugin_factory2 *) e.create;
-      (*regfunc)(&p, lmp);
-    }
-  }
-  p.style = "command";
-  p.info = "lammps-dmp command";
-  for (const auto &e : commands) {
-    p.name = e.name;
-    p.creator.v1 = (lammpsplugin_factory1 *) e.create;
-    (*regfunc)(&p, lmp);
-  }
+  });
   // the plugin API of this LAMMPS version has no atom styles: enter them directly (LAMMPS'
   // loader warns of each other built-in style a plugin replaces, not of these)
   register_atom_styles(lmp->atom);

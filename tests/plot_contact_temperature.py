@@ -13,14 +13,15 @@ Default output: target/plots/contact_temperature.png. Needs python3-matplotlib (
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+# run as a script: the repository root on the path, for the package imports below
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-import lmptest  # noqa: E402
-from test_heatgasliquid import CONTACT, RESOLUTIONS, contact_analysis, contact_exact, contact_reference, run_contact  # noqa: E402,E501
+from tests import lmptest  # noqa: E402
+from tests.test_heatgasliquid import CONTACT, RESOLUTIONS, contact_analysis, contact_exact, contact_reference, run_contact  # noqa: E402,E501
 
 
 def main():

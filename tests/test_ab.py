@@ -70,19 +70,23 @@ import re
 import sys
 import time
 import unittest
-from concurrent.futures import ThreadPoolExecutor
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lmptest  # noqa: E402
-
-AB_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "ab")
-PERATOM_TOL = 1e-12  # per-atom columns after setup, relative to the column's largest magnitude
-THERMO_TOL = 1e-9  # thermo entries, relative (with THERMO_FLOOR)
-THERMO_FLOOR = 1e-6  # entries below this fraction of their column's scale compare to the floor
-TRAJ_TOL = 1e-9  # per-atom columns after the run, relative to the column's largest magnitude
-NSTEPS = 100
-VERBOSE = any(a in ("-v", "--verbose") or re.match(r"^-v+$", a) for a in sys.argv[1:]) or bool(
-    os.environ.get("AB_VERBOSE")
+from tests import lmptest
+from tests.lmptest import (  # the A/B harness, shared with test_heatgasliquid, test_nasg, test_viscosity
+    COMPUTES,
+    NSTEPS,
+    PERATOM_TOL,
+    THERMO_TOL,
+    TRAJ_TOL,
+    VERBOSE,
+    WORST,
+    ABCase,
+    Deck,
+    log,
+    lucy_f,
+    our_deck,
+    thermo_blocks,
+    two_atoms_deck,
 )
 
 # the first LAMMPS version checked whose sph/idealgas tallies the virial once per pair (bug 2's
@@ -92,58 +96,11 @@ IDEALGAS_SINGLE_TALLY = 20250204
 # our decks run on every (dim, newton, np)
 FULL = [(d, n, p) for d in (2, 3) for n in ("on", "off") for p in (1, 2, 4)]
 
-# worst differences seen per style: {style: {"first"|"thermo"|"last": (diff, where)}}
-WORST = {}
 T_START = time.time()
-
-
-def log(msg):
-    if VERBOSE:
-        print(msg, file=sys.stderr, flush=True)
 
 
 # --------------------------------------------------------------------------------------------
 # decks
-
-
-class Deck:
-    """One A/B case: deck text, support files, -var settings, the styles it exercises,
-    thermo columns not to compare between ref and dmp (with the reason), and, if set, the
-    reason why only the state after setup (run 0) can be compared."""
-
-    def __init__(self, name, text, styles, files=None, variables=None, skip_thermo=None, setup_only=None,
-                 dmp_variables=None):
-        self.name, self.text, self.styles = name, text, list(styles)
-        # -var settings that differ in the lammps-dmp run (e.g. one that uses a command
-        # upstream does not have, to be compared with the upstream way of doing the same)
-        self.dmp_variables = dict(dmp_variables or {})
-        self.setup_only = setup_only  # a reason to compare only the state after setup
-        self.files = dict(files or {})
-        self.files.setdefault("ab_output.lmp", "@" + os.path.join(AB_DIR, "ab_output.lmp"))
-        self.variables = dict(variables or {})
-        self.skip_thermo = dict(skip_thermo or {})
-
-    def args(self, binary="ref"):
-        out = []
-        variables = dict(self.variables, **(self.dmp_variables if binary == "dmp" else {}))
-        for k, v in variables.items():
-            out += ["-var", k, str(v)]
-        return out
-
-    def label(self, np):
-        v = " ".join(f"{k}={v}" for k, v in self.variables.items())
-        if self.dmp_variables:
-            v += "; dmp: " + " ".join(f"{k}={v}" for k, v in self.dmp_variables.items())
-        return f"deck {self.name} [{v}] np={np}"
-
-
-def our_deck(filename, styles, skip_thermo=None, **variables):
-    with open(os.path.join(AB_DIR, filename)) as fh:
-        text = fh.read()
-    return Deck(filename, text, styles, variables=variables, skip_thermo=skip_thermo)
-
-
-COMPUTES = ["compute sph/rho/atom", "compute sph/e/atom", "compute sph/t/atom", "atom_style sph"]
 
 
 def tait_deck(dim, newton, density):
@@ -234,172 +191,6 @@ def upstream_deck(subdir, filename, styles, fixes=(), setup_only=None):
     text = text[: first.start()] + f"# [ab] was: {first.group(0).strip()}\n" + include + text[first.end():]
     files = {f: "@" + os.path.join(src, f) for f in os.listdir(src) if f != filename}
     return Deck(f"upstream {subdir}/{filename}", text, styles, files=files, setup_only=setup_only)
-
-
-# --------------------------------------------------------------------------------------------
-# comparisons
-
-
-NUMBER = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^[-+]?(inf|nan)$", re.I)
-
-
-def thermo_blocks(text):
-    """[(header, rows)] of every thermo block in a LAMMPS screen output, except blocks that
-    print only the step (the priming run of ab_output.lmp)."""
-    blocks, cur = [], None
-    for line in text.splitlines():
-        words = line.split()
-        if words and words[0] == "Step":
-            cur = (words, [])
-            blocks.append(cur)
-        elif cur is not None:
-            if words and all(NUMBER.match(w) for w in words) and len(words) == len(cur[0]):
-                cur[1].append([float(w) for w in words])
-            elif line.startswith("Loop time"):
-                cur = None
-    return [b for b in blocks if len(b[0]) > 1]
-
-
-def thermo_column_diff(a, b, floor_frac=THERMO_FLOOR):
-    """Worst relative difference of two thermo columns, and the row where it occurs:
-    max over rows of |a - b| / max(|a|, |b|, floor), floor = floor_frac * (largest |value| of
-    the column in either run). The floor keeps entries that are tiny compared with the rest
-    of their column (a pressure crossing zero, a kinetic energy that is exactly 0 in one run
-    and 1e-17 in the other) from being judged relative to themselves: such an entry passes if
-    it agrees to THERMO_TOL * floor, i.e. to 1e-15 of the column's scale. A column that is
-    identically zero in both runs agrees."""
-    scale = max([abs(v) for v in a] + [abs(v) for v in b] + [0.0])
-    if scale == 0.0:
-        return 0.0, 0
-    floor = floor_frac * scale
-    worst, where = 0.0, 0
-    for k, (x, y) in enumerate(zip(a, b)):
-        d = abs(x - y) / max(abs(x), abs(y), floor)
-        if d > worst:
-            worst, where = d, k
-    return worst, where
-
-
-def record(styles, kind, diff, where):
-    """Remember the worst difference of `kind` seen for each of `styles`."""
-    for s in styles:
-        cur = WORST.setdefault(s, {}).get(kind)
-        if cur is None or diff > cur[0]:
-            WORST[s][kind] = (diff, where)
-
-
-class ABCase(unittest.TestCase):
-    maxDiff = None
-
-    def run_deck(self, deck, binary, np):
-        stem = re.sub(r"\W+", "_", f"{deck.name}_{'_'.join(map(str, deck.variables.values()))}_np{np}")
-        return lmptest.run(deck.text, binary=binary, np=np, files=deck.files, args=deck.args(binary),
-                           cwd=lmptest.workdir(f"ab_{stem}_{binary}"))
-
-    def run_both(self, deck, np):
-        """Run `deck` through ref and dmp on `np` ranks (serial runs side by side)."""
-        if np == 1:
-            with ThreadPoolExecutor(2) as pool:
-                ref, dmp = pool.map(lambda b: self.run_deck(deck, b, np), ("ref", "dmp"))
-        else:
-            ref, dmp = self.run_deck(deck, "ref", np), self.run_deck(deck, "dmp", np)
-        for name, r in (("ref", ref), ("dmp", dmp)):
-            self.check_ran(r, f"{deck.label(np)} ({name})")
-        return ref, dmp
-
-    def check_ran(self, r, label):
-        tail = "\n".join(r.output.splitlines()[-15:])
-        self.assertEqual(r.rc, 0, f"{label}: exit status {r.rc} (in {r.workdir})\n{tail}")
-        self.assertEqual(r.errors(), [], f"{label}: errors (in {r.workdir})\n{tail}")
-        self.assertIn("Total wall time", r.output, f"{label}: did not finish (in {r.workdir})\n{tail}")
-
-    def compare_dump(self, label, a_run, b_run, name, tol, styles, kind, names=("ref", "dmp")):
-        """Every column of the per-atom dump `name` of two runs, sorted by atom id: the worst
-        |a - b| of each column relative to the column's largest magnitude must be < tol."""
-        label = f"{label}, {name}"
-        na, nb = names
-        a, b = lmptest.read_dump(a_run.path(name)), lmptest.read_dump(b_run.path(name))
-        self.assertEqual(len(a), len(b), f"{label}: {len(a)} snapshots in {na}, {len(b)} in {nb}")
-        self.assertTrue(a, f"{label}: no snapshot")
-        diffs = []  # (diff, column, where)
-        for sa, sb in zip(a, b):
-            if sa["id"] != sb["id"]:
-                self.fail(f"{label}: the atom ids differ ({len(sa['id'])} atoms in {na}, {len(sb['id'])} in {nb})")
-            self.assertEqual(list(sa), list(sb), f"{label}: columns differ")
-            for col in sa:
-                d = lmptest.max_abs_diff_scaled(sa[col], sb[col])
-                k = max(range(len(sa[col])), key=lambda i: abs(sa[col][i] - sb[col][i]))
-                diffs.append((d, col, f"atom {int(sa['id'][k])}: {na} {sa[col][k]!r} {nb} {sb[col][k]!r}"))
-        worst = max(diffs, key=lambda t: t[0])
-        record(styles, kind, worst[0], f"{label}: column {worst[1]} of {worst[2]}")
-        bad = [t for t in diffs if not t[0] < tol]
-        if bad:
-            self.fail(f"{label}: " + "; ".join(
-                f"column {c}: worst |{na} - {nb}| = {d:.3e} of the column's largest magnitude "
-                f"(tolerance {tol:g}) at {w}" for d, c, w in bad))
-        return worst
-
-    def compare_thermo(self, label, a_run, b_run, styles, kind="thermo", skip=None, first_block_only=False,
-                       names=("ref", "dmp"), tol=THERMO_TOL):
-        """Every thermo column of two runs (all blocks, or only the first one) to THERMO_TOL
-        relative, with the floor of `thermo_column_diff`; columns in `skip` are left out."""
-        na, nb = names
-        skip = skip or {}
-        ta, tb = thermo_blocks(a_run.stdout), thermo_blocks(b_run.stdout)
-        if first_block_only:
-            ta, tb = ta[:1], tb[:1]
-        else:
-            self.assertEqual(len(ta), len(tb), f"{label}: {len(ta)} thermo blocks in {na}, {len(tb)} in {nb}")
-            steps = [row[0] for _, rows in ta for row in rows]
-            self.assertGreaterEqual(max(steps) - min(steps), NSTEPS, f"{label}: thermo covers too few steps")
-        self.assertTrue(ta and ta[0][1], f"{label}: no thermo output")
-        self.assertEqual([h for h, _ in ta], [h for h, _ in tb], f"{label}: thermo headers differ")
-        self.assertEqual([len(r) for _, r in ta], [len(r) for _, r in tb], f"{label}: thermo row counts differ")
-        cols = {}  # column name -> (values in a, values in b, steps), over all blocks
-        for (h, ra), (_, rb) in zip(ta, tb):
-            for j, name in enumerate(h):
-                ca, cb, st = cols.setdefault(name, ([], [], []))
-                ca += [r[j] for r in ra]
-                cb += [r[j] for r in rb]
-                st += [r[0] for r in ra]
-        diffs = []
-        for name, (ca, cb, st) in cols.items():
-            if name in skip:
-                continue
-            d, k = thermo_column_diff(ca, cb)
-            diffs.append((d, name, f"step {int(st[k])}: {na} {ca[k]!r} {nb} {cb[k]!r}"))
-        worst = max(diffs, key=lambda t: t[0])
-        record(styles, kind, worst[0], f"{label}: thermo {worst[1]} at {worst[2]}")
-        bad = [t for t in diffs if not t[0] < tol]
-        if bad:
-            self.fail(f"{label}: " + "; ".join(
-                f"thermo column {c}: worst relative difference {d:.3e} (tolerance {tol:g}) at {w}"
-                for d, c, w in bad))
-        return worst
-
-    def ab(self, deck, np):
-        """The A/B comparison of `deck` on `np` ranks; returns the (ref, dmp) runs."""
-        t0 = time.time()
-        label = deck.label(np)
-        ref, dmp = self.run_both(deck, np)
-        first = self.compare_dump(label, ref, dmp, "ab_first.dump", PERATOM_TOL, deck.styles, "first")
-        if deck.setup_only:
-            thermo = self.compare_thermo(label, ref, dmp, deck.styles, "setup thermo", first_block_only=True)
-            log(f"  {label}: run 0 per-atom {first[0]:.2e}, run 0 thermo {thermo[0]:.2e} "
-                f"(dynamics not compared: {deck.setup_only}) ({time.time() - t0:.1f} s)")
-            return ref, dmp
-        thermo = self.compare_thermo(label, ref, dmp, deck.styles, skip=deck.skip_thermo)
-        last = self.compare_dump(label, ref, dmp, "ab_last.dump", TRAJ_TOL, deck.styles, "last")
-        log(f"  {label}: run 0 per-atom {first[0]:.2e}, thermo {thermo[0]:.2e}, "
-            f"after run per-atom {last[0]:.2e} ({time.time() - t0:.1f} s)")
-        return ref, dmp
-
-    def ab_combos(self, make, combos):
-        for combo in combos:
-            *params, np = combo
-            deck = make(*params)
-            with self.subTest(deck=deck.label(np)):
-                self.ab(deck, np)
 
 
 # --------------------------------------------------------------------------------------------
@@ -551,17 +342,6 @@ class OurDecks(ABCase):
 # --------------------------------------------------------------------------------------------
 # analytic checks of ours where upstream has a bug (dmp only)
 
-LUCY_3D = 315.0 / (4.0 * math.pi)  # (1/r) dW/dr = -LUCY_3D (h - r)^2 / h^7
-LUCY_2D = 60.0 / math.pi  # (1/r) dW/dr = -LUCY_2D (h - r)^2 / h^6
-
-
-def lucy_f(r, h, dim):
-    """(1/r) dW/dr of the Lucy kernel W = C (1 + 3 r/h)(1 - r/h)^3, normalized in dim-D."""
-    if dim == 3:
-        return -LUCY_3D * (h - r) ** 2 / h**7
-    return -LUCY_2D * (h - r) ** 2 / h**6
-
-
 # Ree (1980), J. Chem. Phys. 73, 5401: excess Helmholtz free energy of the LJ fluid per
 # particle, A_ex/(NkT) = sum over (power of beta, [coefficients of x^1, x^2, ...]), x = rho beta^(1/4)
 REE_A_EX = [
@@ -583,36 +363,7 @@ def lj_lrc(h):
     return -11.1701 * (h**-9 - 1.5 * h**-3)
 
 
-TWO_ATOMS = """\
-units           lj
-atom_style      sph
-dimension       {dim}
-newton          {newton}
-boundary        f f {zb}
-region          box block -2 2 -2 2 {zlo} {zhi}
-create_box      {ntypes} box
-create_atoms    {type1} single {x1} {y1} {z1} units box
-create_atoms    {type2} single {x2} {y2} {z2} units box
-{setup}
-compute         d all property/atom drho desph
-thermo_style    custom step ke press
-thermo_modify   norm no format float %.16g
-dump            d all custom 1 two.dump id fx fy fz c_d[1] c_d[2]
-dump_modify     d format float %.17g
-run             0
-"""
-
-
 class Analytic(ABCase):
-    def run_dmp(self, deck, np, label):
-        r = lmptest.run(deck, binary="dmp", np=np, cwd=lmptest.workdir("ab_analytic"))
-        self.check_ran(r, label)
-        return r
-
-    def assertClose(self, got, want, tol, what):
-        self.assertLessEqual(abs(got - want), tol * max(abs(want), 1e-300),
-                             f"{what}: got {got!r}, expected {want!r} (relative {abs(got - want) / abs(want):.3e})")
-
     def test_lj_two_particles_long_range_correction(self):
         """sph/lj at h = 1 (lrc = 5.58505): two atoms at rest at distance r < h; the force on
         atom 1 is -m^2 (P1/rho1^2 + P2/rho2^2 + 2 lrc) F(r) dx, F the Lucy (1/r)dW/dr, P from
@@ -628,11 +379,7 @@ class Analytic(ABCase):
                 setup = [f"mass * {m}", "pair_style sph/lj", f"pair_coeff 1 1 0.5 {h}"]
                 for i, a in atoms.items():
                     setup += [f"set atom {i} sph/rho {a['rho']} sph/e {a['e']} sph/cv {a['cv']}"]
-                deck = TWO_ATOMS.format(
-                    dim=dim, newton=newton, ntypes=1, type1=1, type2=1,
-                    zb='f' if dim == 3 else 'p', zlo=-2 if dim == 3 else -0.5, zhi=2 if dim == 3 else 0.5,
-                    x1=dx[0] / 2, y1=dx[1] / 2, z1=dx[2] / 2, x2=-dx[0] / 2, y2=-dx[1] / 2, z2=-dx[2] / 2,
-                    setup="\n".join(setup))
+                deck = two_atoms_deck(dim, newton, setup, dx)
                 run = self.run_dmp(deck, np, f"sph/lj two atoms dim={dim} newton={newton} np={np}")
                 snap = lmptest.read_dump(run.path("two.dump"))[0]
                 p_over_rho2 = sum(ree_pressure(a["rho"], a["e"] / a["cv"]) / a["rho"] ** 2 for a in atoms.values())
@@ -669,11 +416,7 @@ class Analytic(ABCase):
                           "velocity a1 set {} {} {}".format(*v1), "velocity a2 set {} {} {}".format(*v2),
                           "fix integrate all sph"]
                 box = 4.0 ** dim
-                deck = TWO_ATOMS.format(
-                    dim=dim, newton=newton, ntypes=2, type1=t1, type2=t2,
-                    zb='f' if dim == 3 else 'p', zlo=-2 if dim == 3 else -0.5, zhi=2 if dim == 3 else 0.5,
-                    x1=dx[0] / 2, y1=dx[1] / 2, z1=dx[2] / 2, x2=-dx[0] / 2, y2=-dx[1] / 2, z2=-dx[2] / 2,
-                    setup="\n".join(setup))
+                deck = two_atoms_deck(dim, newton, setup, dx, ntypes=2, types=(t1, t2))
                 run = self.run_dmp(deck, np, f"sph/idealgas two atoms dim={dim} newton={newton} np={np}")
                 snap = lmptest.read_dump(run.path("two.dump"))[0]
                 # expected, from the SPH equations (Monaghan 1992 artificial viscosity)
@@ -747,7 +490,7 @@ class Analytic(ABCase):
         cutoff. (Upstream's cavity_flow deck has such coincident wall/driver atoms.) A moving
         type-2 atom on top of a type-1 atom: no force, drho or desph; a coincident moving 1-1
         pair does feel Morris' viscosity (so the test is not vacuous)."""
-        setup = "\n".join([
+        setup = [
             "create_atoms 1 single 0.5 1.0 0.0 units box",
             "create_atoms 1 single 0.5 1.0 0.0 units box",
             "mass * 1.0", "set group all sph/rho 1.0",
@@ -755,11 +498,10 @@ class Analytic(ABCase):
             "pair_coeff * * sph/taitwater/morris 1.0 1.0 0.1 1.0",
             "pair_coeff 1 2 none",
             "group moving id 2 4", "velocity moving set 0.1 0.0 0.0",
-            "fix integrate all sph"])
+            "fix integrate all sph"]
         for newton, np in (("on", 1), ("off", 1), ("on", 2)):
             with self.subTest(newton=newton, np=np):
-                deck = TWO_ATOMS.format(dim=2, newton=newton, ntypes=2, type1=1, type2=2, zb="p", zlo=-0.5, zhi=0.5,
-                                        x1=-0.5, y1=-1.0, z1=0.0, x2=-0.5, y2=-1.0, z2=0.0, setup=setup)
+                deck = two_atoms_deck(2, newton, setup, at=((-0.5, -1.0, 0.0), (-0.5, -1.0, 0.0)), ntypes=2, types=(1, 2))
                 run = self.run_dmp(deck, np, f"hybrid none newton={newton} np={np}")
                 snap = lmptest.read_dump(run.path("two.dump"))[0]
                 what = f"pair_coeff 1 2 none, newton {newton}, np={np}"

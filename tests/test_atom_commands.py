@@ -6,11 +6,9 @@ and through Python. Each replicated atom must carry its SPH fields (rho, esph, c
 Run from the repository root:  /usr/bin/python3 -m unittest tests.test_atom_commands -v
 """
 import os
-import sys
 import unittest
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lmptest  # noqa: E402
+from tests import lmptest
 
 # a 4 x 4 lattice of particles whose rho, esph and cv are set from their ids, replicated 2 x 2
 BOX = """

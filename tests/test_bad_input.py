@@ -34,12 +34,10 @@ import glob
 import os
 import re
 import subprocess
-import sys
 import unittest
 from concurrent.futures import ThreadPoolExecutor
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from lmptest import OUT, PLUGIN, lammps_tree, lammps_version, parse_thermo, read_dump, read_thermo, run  # noqa: E402
+from tests.lmptest import OUT, PLUGIN, lammps_tree, lammps_version, parse_thermo, read_dump, read_thermo, run
 
 CORPUS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "bad_input")
 ERROR_LINE = re.compile(r"^ERROR( on proc \d+)?: ")

@@ -10,8 +10,7 @@ import subprocess
 import sys
 import unittest
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lmptest  # noqa: E402
+from tests import lmptest
 
 SCRIPT = os.path.join(lmptest.ROOT, "benchmarks", "run.py")
 sys.path.insert(0, os.path.dirname(SCRIPT))

@@ -6,9 +6,10 @@
     to 1e-10; in `atom_style hybrid sph bond` with SPH forces (the discrete multiphysics case),
     kv against harmonic, both under bin/lmp-dmp (the stock binary has no atom_style sph).
 (b) two equal masses, initial stretch, no other forces, the bond across a periodic boundary
-    (so the dashpot reads a ghost atom's velocity): the extension against the analytic
-    under-, critically and over-damped solutions of ../shared/physics.md, with tolerances
-    derived from the time step (see TwoBody), and the energy lost against the dashpot's work.
+    (so the dashpot reads a ghost atom's velocity): the extension s against the analytic
+    under-, critically and over-damped solutions of (m/2) s'' + b s' + 2 K s = 0 (`extension`),
+    with tolerances derived from the time step (see TwoBody), and the energy lost against the
+    dashpot's work.
 (c) a ring of kv bonds (first and second neighbours) with random velocities, across periodic
     boundaries: total momentum conserved to round-off; thermo the same for 1, 2 and 4 MPI
     ranks, newton_bond on and off, and atom_style bond or hybrid sph bond, to 1e-10.
@@ -28,9 +29,8 @@ import sys
 import unittest
 from concurrent.futures import ThreadPoolExecutor
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lmptest  # noqa: E402
-from lmptest import max_abs_diff_scaled, read_dump, run  # noqa: E402
+from tests import lmptest
+from tests.lmptest import max_abs_diff_scaled, read_dump, run
 
 THERMO = "thermo_modify norm no format float %.17g"
 POOL = ThreadPoolExecutor(max_workers=2)  # runs are short; overlap their start-up
@@ -222,7 +222,8 @@ run             {nsteps}
 
 
 def extension(b, t, m=M):
-    """s(t) of physics.md: two masses m, spring K, dashpot b, s(0) = D0, s'(0) = 0."""
+    """s(t) solving (m/2) s'' + b s' + 2 K s = 0: two masses m, spring K, dashpot b, s(0) = D0,
+    s'(0) = 0."""
     zeta = b / (2.0 * math.sqrt(K * m))
     w0 = 2.0 * math.sqrt(K / m)
     if abs(zeta - 1.0) < 1e-12:
@@ -236,7 +237,7 @@ def extension(b, t, m=M):
 
 
 class TwoBody(unittest.TestCase):
-    """(b) The extension s = r - r0 of two equal masses against physics.md's solutions.
+    """(b) The extension s = r - r0 of two equal masses against the solutions of `extension`.
 
     Error bound. LAMMPS' velocity Verlet (fix nve) evaluates forces between its two half
     kicks, so the dashpot sees the half-step velocity v(t - dt/2): b s'(t - dt/2) =

@@ -10,11 +10,9 @@ Run from the repository root:  /usr/bin/python3 -m unittest tests.test_cmake -v
 import os
 import shutil
 import subprocess
-import sys
 import unittest
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from lmptest import BINARIES, PLUGIN, ROOT, parse_thermo, run, workdir  # noqa: E402
+from tests.lmptest import BINARIES, PLUGIN, ROOT, parse_thermo, require_reference, run, workdir
 
 PROJECT = os.path.join(ROOT, "tests", "packaging", "cmake_project")
 DECK = os.path.join(ROOT, "tests", "packaging", "in.sph")
@@ -63,6 +61,7 @@ def reference_thermo():
 class CMakeFromCheckout(unittest.TestCase):
     def test_find_package_from_the_checkout_and_run_a_deck(self):
         build = workdir("cmake_checkout")
+        require_reference("pluginref")
         configure(build, "LammpsDmp_DIR=" + os.path.join(ROOT, "cmake"), "PLUGIN_LAMMPS=" + BINARIES["pluginref"])
         f = found(build)
         with open(os.path.join(ROOT, "Cargo.toml")) as fh:

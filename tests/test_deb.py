@@ -19,11 +19,9 @@ Run from the repository root:  /usr/bin/python3 -m unittest tests.test_deb -v
 import os
 import shutil
 import subprocess
-import sys
 import unittest
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from lmptest import BINARIES, PYTHON, ROOT, parse_thermo, run, workdir  # noqa: E402
+from tests.lmptest import BINARIES, PYTHON, ROOT, parse_thermo, require_reference, run, workdir
 
 DECK = os.path.join(ROOT, "tests", "packaging", "in.sph")
 PROJECT = os.path.join(ROOT, "tests", "packaging", "cmake_project")
@@ -154,6 +152,7 @@ class DebianPackage(unittest.TestCase):
         with open(os.path.join(cwd, "in.load"), "w") as fh:
             fh.write("plugin load %s\ninclude %s\n" % (self.plugin, DECK))
         env = clean_env()
+        require_reference("pluginref")
         p = sh([BINARIES["pluginref"], "-in", "in.load", "-log", "none"], cwd=cwd, env=env)
         self.assertEqual(p.returncode, 0, p.stdout[-3000:] + p.stderr)
         self.check_thermo(parse_thermo(p.stdout), "plugin load in upstream's plugin command")
@@ -187,6 +186,7 @@ class DebianPackage(unittest.TestCase):
     def test_cmake_finds_the_installed_package(self):
         build = workdir("deb_cmake")
         env = clean_env()
+        require_reference("pluginref")
         p = sh(["cmake", "-S", PROJECT, "-B", build, "-DPLUGIN_LAMMPS=" + BINARIES["pluginref"]], env=env)
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
         with open(os.path.join(build, "found.txt")) as fh:

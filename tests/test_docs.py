@@ -34,11 +34,9 @@ import os
 import re
 import shlex
 import subprocess
-import sys
 import unittest
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from lmptest import BINARIES, PLUGIN, PYTHON, PYTHON_DIR, ROOT, run, workdir  # noqa: E402
+from tests.lmptest import BINARIES, PLUGIN, PYTHON, PYTHON_DIR, ROOT, run, workdir
 
 DOC = os.path.join(ROOT, "doc")
 DECKS = os.path.join(ROOT, "tests", "doc_decks")

@@ -15,11 +15,9 @@ Run from the repository root:  DMP_FRESH_ROOT=1 /usr/bin/python3 -m unittest tes
 import os
 import shutil
 import subprocess
-import sys
 import unittest
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from lmptest import ROOT, TARGET  # noqa: E402
+from tests.lmptest import ROOT, TARGET
 
 CACHE = os.path.join(TARGET, "fresh-root")
 MIRROR = os.environ.get("DMP_DEBIAN_MIRROR", "http://deb.debian.org/debian")

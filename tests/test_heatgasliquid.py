@@ -2,7 +2,7 @@
 
 * A/B: one liquid phase with equal masses and densities is upstream's sph/heatconduction with
   D = kappa m/(rho Cp_l) (liquid_ab.lmp through tests/ab/ab_output.lmp, compared as
-  tests/test_ab.py compares every style: run 0 per-atom to 1e-12 of each column's largest
+  tests/lmptest.py compares every style: run 0 per-atom to 1e-12 of each column's largest
   magnitude, thermo over 100 steps to 1e-9 relative, per-atom after the run to 1e-9).
 * Conservation: the sum of the internal energies of a random liquid-gas mixture stays constant
   to round-off, for both means, 2D and 3D, newton on and off, 1, 2 and 4 ranks; and the runs
@@ -27,9 +27,7 @@ import time
 import unittest
 from concurrent.futures import ThreadPoolExecutor
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lmptest  # noqa: E402
-import test_ab  # noqa: E402
+from tests import lmptest
 
 HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "heatgasliquid")
 STYLES = ["pair sph/heatgasliquid"]
@@ -44,19 +42,19 @@ def deck_text(name):
 
 
 def log(msg):
-    test_ab.log(msg)
+    lmptest.log(msg)
 
 
 # --------------------------------------------------------------------------------------------
 # A/B against upstream sph/heatconduction
 
 
-class OneLiquidIsHeatConduction(test_ab.ABCase):
+class OneLiquidIsHeatConduction(lmptest.ABCase):
     """liquid_ab.lmp: ref runs sph/heatconduction with D = kappa m/(rho Cp_l), dmp runs
     sph/heatgasliquid; compared with test_ab's comparisons and tolerances."""
 
     def ab_pair(self, dim, newton, np):
-        mk = lambda impl: test_ab.Deck("heatgasliquid/liquid_ab.lmp", deck_text("liquid_ab.lmp"), STYLES,
+        mk = lambda impl: lmptest.Deck("heatgasliquid/liquid_ab.lmp", deck_text("liquid_ab.lmp"), STYLES,
                                        variables=dict(impl=impl, dim=dim, newton=newton))
         ref_deck, dmp_deck = mk("ref"), mk("dmp")
         label = f"liquid_ab.lmp [dim={dim} newton={newton}] np={np}: upstream sph/heatconduction vs sph/heatgasliquid"
@@ -68,9 +66,9 @@ class OneLiquidIsHeatConduction(test_ab.ABCase):
             ref, dmp = (self.run_deck(d, b, np) for d, b in jobs)
         self.check_ran(ref, label + " (ref)")
         self.check_ran(dmp, label + " (dmp)")
-        first = self.compare_dump(label, ref, dmp, "ab_first.dump", test_ab.PERATOM_TOL, STYLES, "first")
+        first = self.compare_dump(label, ref, dmp, "ab_first.dump", lmptest.PERATOM_TOL, STYLES, "first")
         thermo = self.compare_thermo(label, ref, dmp, STYLES)
-        last = self.compare_dump(label, ref, dmp, "ab_last.dump", test_ab.TRAJ_TOL, STYLES, "last")
+        last = self.compare_dump(label, ref, dmp, "ab_last.dump", lmptest.TRAJ_TOL, STYLES, "last")
         # the comparison is not vacuous: heat flows
         d = lmptest.read_dump(dmp.path("ab_first.dump"))[0]["c_ab_d[2]"]
         self.assertGreater(max(abs(v) for v in d), 0.0, f"{label}: no heat flow")
@@ -87,8 +85,8 @@ class OneLiquidIsHeatConduction(test_ab.ABCase):
                 log(f"  A/B dim={dim} newton={newton} np={np}: run 0 per-atom {res[0][0]:.2e}, "
                     f"thermo {res[1][0]:.2e}, after run {res[2][0]:.2e}")
         REPORT.append(f"A/B one liquid vs upstream sph/heatconduction ({len(combos)} configurations): worst "
-                      f"run 0 per-atom {worst[0]:.2e} (tol {test_ab.PERATOM_TOL:g}), thermo {worst[1]:.2e} "
-                      f"(tol {test_ab.THERMO_TOL:g}), after 100 steps {worst[2]:.2e} (tol {test_ab.TRAJ_TOL:g})")
+                      f"run 0 per-atom {worst[0]:.2e} (tol {lmptest.PERATOM_TOL:g}), thermo {worst[1]:.2e} "
+                      f"(tol {lmptest.THERMO_TOL:g}), after 100 steps {worst[2]:.2e} (tol {lmptest.TRAJ_TOL:g})")
 
 
 # --------------------------------------------------------------------------------------------
@@ -98,16 +96,16 @@ class OneLiquidIsHeatConduction(test_ab.ABCase):
 def thermo_column(run, name):
     """Values of thermo column `name` over all blocks of a run."""
     out = []
-    for header, rows in test_ab.thermo_blocks(run.stdout):
+    for header, rows in lmptest.thermo_blocks(run.stdout):
         if name in header:
             k = header.index(name)
             out += [r[k] for r in rows]
     return out
 
 
-class Conservation(test_ab.ABCase):
+class Conservation(lmptest.ABCase):
     def run_mixture(self, np, **variables):
-        deck = test_ab.Deck("heatgasliquid/mixture.lmp", deck_text("mixture.lmp"), STYLES, variables=variables)
+        deck = lmptest.Deck("heatgasliquid/mixture.lmp", deck_text("mixture.lmp"), STYLES, variables=variables)
         r = self.run_deck(deck, "dmp", np)
         self.check_ran(r, deck.label(np))
         return r
@@ -181,17 +179,10 @@ def two_atoms_deck(dim, newton, mean, first_type, dx, atoms, h):
     setup += [f"pair_style sph/heatgasliquid liquid 1 {atoms[1]['kappa']} 300.0 2.0 {atoms[1]['cp']} "
               f"gas 2 {atoms[2]['kappa']} gamma 1.3 molar_mass 28.0 mean {mean}",
               f"pair_coeff * * {h}", "fix hold all sph/stationary"]
-    return test_ab.TWO_ATOMS.format(
-        dim=dim, newton=newton, ntypes=2, type1=first_type, type2=3 - first_type,
-        zb="f" if dim == 3 else "p", zlo=-2 if dim == 3 else -0.5, zhi=2 if dim == 3 else 0.5,
-        x1=dx[0] / 2, y1=dx[1] / 2, z1=dx[2] / 2, x2=-dx[0] / 2, y2=-dx[1] / 2, z2=-dx[2] / 2,
-        setup="\n".join(setup))
+    return lmptest.two_atoms_deck(dim, newton, setup, dx, ntypes=2, types=(first_type, 3 - first_type))
 
 
-class TwoParticles(test_ab.ABCase):
-    run_dmp = test_ab.Analytic.run_dmp
-    assertClose = test_ab.Analytic.assertClose
-
+class TwoParticles(lmptest.ABCase):
     def test_liquid_gas_pair(self):
         """A liquid atom (T = 300 + (E - 2)/Cp_l) and a gas atom (T = M (gamma - 1)(E/m)/R) at
         distance r < h: desph = -+ m_l m_g/(rho_l rho_g) K (T_l - T_g) F(r), K = kappa_l +
@@ -215,7 +206,7 @@ class TwoParticles(test_ab.ABCase):
                 kl, kg = atoms[1]["kappa"], atoms[2]["kappa"]
                 k = kl + kg if mean == "arithmetic" else 4 * kl * kg / (kl + kg)
                 de_l = (atoms[1]["m"] * atoms[2]["m"] / (atoms[1]["rho"] * atoms[2]["rho"]) * k * (t_l - t_g)
-                        * test_ab.lucy_f(r, h, dim))
+                        * lmptest.lucy_f(r, h, dim))
                 il = 0 if first == 1 else 1
                 what = f"dim={dim} newton={newton} np={np} mean={mean}"
                 self.assertClose(snap["c_d[2]"][il], de_l, 1e-12, f"{what}: desph of the liquid atom")
@@ -349,7 +340,7 @@ def lambda_max(dim, hfac, n):
     for d in itertools.product(range(-reach, reach + 1), repeat=dim):
         r = math.sqrt(sum(c * c for c in d))
         if 0 < r < hfac:
-            neighbours.append((d, -test_ab.lucy_f(r, hfac, dim)))
+            neighbours.append((d, -lmptest.lucy_f(r, hfac, dim)))
     ks = [2 * math.pi * m / n for m in range(n // 2 + 1)]
     return max(sum(2 * f * (1 - math.cos(sum(a * b for a, b in zip(k, d)))) for d, f in neighbours)
                for k in itertools.product(ks, repeat=dim))

@@ -13,12 +13,10 @@ law of its phase in pair_style sph/heatgasliquid).
 Run from the repository root:  /usr/bin/python3 -m unittest tests.test_heatgasliquid_t_atom -v
 """
 import math
-import os
 import sys
 import unittest
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lmptest  # noqa: E402
+from tests import lmptest
 
 T_L0, E_L0, CP_L = 1.25, 0.5, 0.8  # the liquid's law
 GAMMA, MOLAR_MASS, R = 1.3, 2.0, 1.5  # the gas's law

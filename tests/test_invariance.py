@@ -21,14 +21,12 @@ rank during the run.
 The largest difference measured per case is printed (stderr) at the end:
     /usr/bin/python3 -m unittest tests.test_invariance -v
 """
-import os
 import re
 import sys
 import unittest
 from concurrent.futures import ThreadPoolExecutor
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lmptest  # noqa: E402
+from tests import lmptest
 
 TOL = 1e-9
 STEPS = 100

@@ -3,11 +3,9 @@ rust/sph/kernel.rs: normalisation, derivative against finite differences, two-pa
 the default is upstream's kernel to the bit, the Wendland kernel changes the answer, runs with
 sph/rhosum in hybrid/overlay, and gives the same result on 1 and 2 ranks. A few seconds."""
 import os
-import sys
 import unittest
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lmptest  # noqa: E402
+from tests import lmptest
 
 BOX = os.path.join(lmptest.ROOT, "benchmarks", "box.lmp")
 

@@ -13,12 +13,10 @@ Needs `cargo build --release` and tests/reference/build-reference.sh.
 import json
 import math
 import os
-import sys
 import unittest
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lmptest  # noqa: E402
-from lmptest import PLUGIN, run, run_python, read_thermo  # noqa: E402
+from tests import lmptest
+from tests.lmptest import PLUGIN, run, run_python, read_thermo
 
 # 2D Tait water in a periodic box: 256 atoms, 20 steps, thermo every 5 steps at full precision.
 DECK = """\

@@ -30,8 +30,7 @@ import sys
 import unittest
 from concurrent.futures import ThreadPoolExecutor
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lmptest  # noqa: E402
+from tests import lmptest
 
 LONG = os.environ.get("DMP_LONG", "") not in ("", "0")
 BOX_CROSSINGS = 20 if LONG else 2

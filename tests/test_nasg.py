@@ -2,12 +2,12 @@
 
 * IdealGasLimit: with b = 0, Pinf = 0, q = 0, gamma = 1.4 and alpha = 0 the style is
   upstream's sph/idealgas with viscosity 0. A/B through tests/reference/lmp-ref with the
-  machinery and tolerances of tests/test_ab.py (per-atom after setup 1e-12 of each column's
+  machinery and tolerances of tests/lmptest.py (per-atom after setup 1e-12 of each column's
   largest magnitude, thermo over 100 steps 1e-9, per-atom after the run 1e-9), deck
   tests/ab/nasg_idealgas.lmp run with `-var eos idealgas` (ref) and `-var eos nasgliquid`
   (dmp): 2D and 3D, newton on and off, 1 rank (continuity density) and 2 ranks (sph/rhosum
   + sph/nasgliquid in hybrid/overlay). One atom type and press only with newton on, for
-  upstream's sph/idealgas bugs (test_ab.py, 2 and 6). The sound speeds differ (c0 here,
+  upstream's sph/idealgas bugs (lmptest.py, 2 and 6). The sound speeds differ (c0 here,
   sqrt(0.4 e) there) but only enter the viscous term, which alpha = 0 removes.
 * TwoAtoms: two atoms of two types with different NASG coefficients, approaching: force,
   drho, desph and the compute's P and T equal the closed form computed here; 2D/3D, newton
@@ -34,9 +34,7 @@ import time
 import unittest
 from concurrent.futures import ThreadPoolExecutor
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lmptest  # noqa: E402
-import test_ab  # noqa: E402
+from tests import lmptest
 
 EPS = 2.220446049250313e-16
 T_START = time.time()
@@ -45,7 +43,7 @@ MEASURED = []  # lines for the summary printed at the end
 
 def note(msg):
     MEASURED.append(msg)
-    test_ab.log("  " + msg)
+    lmptest.log("  " + msg)
 
 
 # --------------------------------------------------------------------------------------------
@@ -60,14 +58,14 @@ def ideal_gas_limit_deck(dim, newton, np):
         skip["Press"] = "upstream sph/idealgas tallies the virial twice per pair with newton off"
     density = "rhosum" if np == 2 else "continuity"
     styles = [AB_STYLE] + (["pair sph/rhosum", "pair hybrid/overlay"] if density == "rhosum" else [])
-    return test_ab.our_deck("nasg_idealgas.lmp", styles, skip, dim=dim, newton=newton, density=density)
+    return lmptest.our_deck("nasg_idealgas.lmp", styles, skip, dim=dim, newton=newton, density=density)
 
 
-class IdealGasLimit(test_ab.ABCase):
+class IdealGasLimit(lmptest.ABCase):
     def run_both(self, deck, np):
         """The deck with `-var eos idealgas` through upstream, `-var eos nasgliquid` through ours."""
         def one(binary, eos):
-            d = test_ab.Deck(deck.name, deck.text, deck.styles, files=deck.files,
+            d = lmptest.Deck(deck.name, deck.text, deck.styles, files=deck.files,
                              variables=dict(deck.variables, eos=eos), skip_thermo=deck.skip_thermo)
             return self.run_deck(d, binary, np)
         pairs = (("ref", "idealgas"), ("dmp", "nasgliquid"))
@@ -88,16 +86,8 @@ class IdealGasLimit(test_ab.ABCase):
 # --------------------------------------------------------------------------------------------
 # two atoms: the closed form
 
-LUCY_2D, LUCY_3D = 60.0 / math.pi, 315.0 / (4.0 * math.pi)
-
-
-def lucy_f(r, h, dim):
-    """(1/r) dW/dr of the Lucy kernel of support h."""
-    return -(LUCY_3D / h**7 if dim == 3 else LUCY_2D / h**6) * (h - r) ** 2
-
-
 class Nasg:
-    """The NASG EOS of physics.md, written out here independently of the Rust code."""
+    """The NASG EOS of doc/pair_sph_nasgliquid.md, written out here independently of the Rust code."""
 
     def __init__(self, c0, gamma, pinf, b, q, cv, cp=1.0, qprime=0.0):
         self.c0, self.gamma, self.pinf, self.b, self.q, self.cv, self.cp, self.qprime = (
@@ -115,36 +105,17 @@ class Nasg:
                                            self.q, self.qprime))
 
 
-TWO_ATOMS = """\
-units           lj
-atom_style      sph
-dimension       {dim}
-newton          {newton}
-boundary        f f {zb}
-region          box block -2 2 -2 2 {zlo} {zhi}
-create_box      2 box
-create_atoms    1 single {x1} {y1} {z1} units box
-create_atoms    2 single {x2} {y2} {z2} units box
-mass            1 {m1}
-mass            2 {m2}
-set             atom 1 sph/rho {rho1} sph/e {E1}
-set             atom 2 sph/rho {rho2} sph/e {E2}
-pair_style      sph/nasgliquid
-pair_coeff      1 * {coeff1}
-pair_coeff      2 2 {coeff2}
-group           a1 id 1
-group           a2 id 2
-velocity        a1 set {v1}
-velocity        a2 set {v2}
-fix             integrate all sph
-compute         d all property/atom drho desph
-compute         nasg all sph/nasg/atom
-thermo_style    custom step ke press
-thermo_modify   norm no format float %.16g
-dump            d all custom 1 two.dump id fx fy fz c_d[1] c_d[2] c_nasg[1] c_nasg[2]
-dump_modify     d format float %.17g
-run             0
-"""
+def two_atoms_deck(dim, newton, dx, a1, a2, coeff1, coeff2, v1, v2):
+    """Atoms 1 (type 1) and 2 (type 2) of sph/nasgliquid approaching, with compute sph/nasg/atom."""
+    setup = [f"mass            1 {a1['m']}", f"mass            2 {a2['m']}",
+             f"set             atom 1 sph/rho {a1['rho']} sph/e {a1['E']}",
+             f"set             atom 2 sph/rho {a2['rho']} sph/e {a2['E']}",
+             "pair_style      sph/nasgliquid", f"pair_coeff      1 * {coeff1}", f"pair_coeff      2 2 {coeff2}",
+             "group           a1 id 1", "group           a2 id 2",
+             "velocity        a1 set {} {} {}".format(*v1), "velocity        a2 set {} {} {}".format(*v2),
+             "fix             integrate all sph"]
+    return lmptest.two_atoms_deck(dim, newton, setup, dx, ntypes=2, types=(1, 2),
+                                  computes=["compute         nasg all sph/nasg/atom"], columns=["c_nasg[1]", "c_nasg[2]"])
 
 
 def run_ok(test, deck, np=1, label="", args=(), files=None):
@@ -176,12 +147,7 @@ class TwoAtoms(unittest.TestCase):
                 dx = (d[0], d[1], d[2] if dim == 3 else 0.0)
                 v1 = (-0.3, 0.1, 0.2 if dim == 3 else 0.0)
                 v2 = (0.2, -0.15, -0.1 if dim == 3 else 0.0)
-                deck = TWO_ATOMS.format(
-                    dim=dim, newton=newton, zb="f" if dim == 3 else "p", zlo=-2 if dim == 3 else -0.5,
-                    zhi=2 if dim == 3 else 0.5, x1=dx[0] / 2, y1=dx[1] / 2, z1=dx[2] / 2, x2=-dx[0] / 2,
-                    y2=-dx[1] / 2, z2=-dx[2] / 2, m1=a1["m"], m2=a2["m"], rho1=a1["rho"], rho2=a2["rho"],
-                    E1=a1["E"], E2=a2["E"], coeff1=t1.coeffs(alpha, h), coeff2=t2.coeffs(0.1, 0.5),
-                    v1="{} {} {}".format(*v1), v2="{} {} {}".format(*v2))
+                deck = two_atoms_deck(dim, newton, dx, a1, a2, t1.coeffs(alpha, h), t2.coeffs(0.1, 0.5), v1, v2)
                 label = f"two atoms dim={dim} newton={newton} np={np}"
                 snap = lmptest.read_dump(run_ok(self, deck, np, label).path("two.dump"))[0]
                 e1, e2 = a1["E"] / a1["m"], a2["E"] / a2["m"]
@@ -191,7 +157,7 @@ class TwoAtoms(unittest.TestCase):
                 self.assertLess(dvdx, 0.0)
                 mu = h * dvdx / (r2 + 0.01 * h * h)
                 fvisc = -alpha * (t1.c0 + t2.c0) * mu / (a1["rho"] + a2["rho"])
-                wfd = lucy_f(math.sqrt(r2), h, dim)
+                wfd = lmptest.lucy_f(math.sqrt(r2), h, dim)
                 fpair = -a1["m"] * a2["m"] * (p1 / a1["rho"] ** 2 + p2 / a2["rho"] ** 2 + fvisc) * wfd
                 for k, c in enumerate(("fx", "fy", "fz")[:dim]):
                     assert_close(self, snap[c][0], fpair * dx[k], 1e-12, f"{label}: {c} of atom 1")
@@ -505,7 +471,7 @@ class Extremes(unittest.TestCase):
                         r = math.hypot(dx, dy)
                         if r >= h:
                             continue
-                        w = lucy_f(r, h, 2)
+                        w = lmptest.lucy_f(r, h, 2)
                         a += -m * m * ((p0 + dp_exact[i]) / rho[i] ** 2 + (p0 + dp_exact[j]) / rho[j] ** 2) * w * dx
                         b += -m * m * ((p0 + dp_lin[i]) / rho[i] ** 2 + (p0 + dp_lin[j]) / rho[j] ** 2) * w * dx
                         c += m * m * 2 * 8 * EPS * (n.gamma * n.pinf / (1 - n.b * rho0)) / rho0**2 * abs(w * dx)
@@ -579,7 +545,7 @@ class CavityCollapse(unittest.TestCase):
             s = json.load(fh)
         note(f"cavity collapse (coarse, {time.time() - t0:.0f} s): t_c SPH/analytic = {s['t_c_sph']:.4f}, "
              f"largest deviation of R(t) {100 * s['max_dev']:.2f} % (tolerance {100 * CAVITY_TOL:g} %)")
-        test_ab.log(p.stdout)
+        lmptest.log(p.stdout)
         self.assertIsNotNone(s["t_c_sph"], p.stdout)
         self.assertLess(abs(s["t_c_sph"] - 1.0), CAVITY_TOL, p.stdout)
         self.assertLess(s["max_dev"], CAVITY_TOL, p.stdout)
@@ -596,11 +562,11 @@ def setUpModule():
 def tearDownModule():
     lines = [f"\nsph/nasgliquid measurements (test_nasg.py, {time.time() - T_START:.0f} s):"]
     names = {"first": "run 0 per-atom", "thermo": "thermo", "last": "after-run per-atom"}
-    w = test_ab.WORST.get(AB_STYLE)
+    w = lmptest.WORST.get(AB_STYLE)
     if w:
         lines.append(f"  A/B vs upstream sph/idealgas: " + ", ".join(
             f"{names.get(k, k)} {v[0]:.2e}" for k, v in w.items())
-            + f" (tolerances {test_ab.PERATOM_TOL:g}, {test_ab.THERMO_TOL:g}, {test_ab.TRAJ_TOL:g})")
+            + f" (tolerances {lmptest.PERATOM_TOL:g}, {lmptest.THERMO_TOL:g}, {lmptest.TRAJ_TOL:g})")
     lines += ["  " + m for m in MEASURED]
     print("\n".join(lines), file=sys.stderr)
 

@@ -14,11 +14,9 @@ Run from the repository root:  /usr/bin/python3 -m unittest tests.test_panic -v
 import os
 import shutil
 import subprocess
-import sys
 import unittest
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lmptest  # noqa: E402
+from tests import lmptest
 
 TARGET = os.path.join(lmptest.TARGET, "panic-test")
 PLUGIN = os.path.join(TARGET, "release", "libdmpplugin.so")

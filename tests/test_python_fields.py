@@ -10,11 +10,9 @@ Run from the repository root:  /usr/bin/python3 -m unittest tests.test_python_fi
 """
 import os
 import subprocess
-import sys
 import unittest
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from lmptest import PYTHON, ROOT, read_dump, run, workdir  # noqa: E402
+from tests.lmptest import PYTHON, ROOT, read_dump, run, workdir
 
 EXAMPLE = os.path.join(ROOT, "examples", "python_fields")
 

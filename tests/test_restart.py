@@ -30,15 +30,13 @@ fix stores anything.
 The largest differences measured are printed (stderr).
 Run from the repository root:  /usr/bin/python3 -m unittest tests.test_restart -v
 """
-import os
 import re
 import sys
 import unittest
 from concurrent.futures import ThreadPoolExecutor
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lmptest  # noqa: E402
-import test_invariance as inv  # noqa: E402
+from tests import lmptest
+from tests import test_invariance as inv
 
 POOL = ThreadPoolExecutor(max_workers=2)
 HALF = 50

@@ -9,11 +9,9 @@ per case. About 20 s.
 import json
 import os
 import subprocess
-import sys
 import unittest
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lmptest  # noqa: E402
+from tests import lmptest
 
 SCRIPT = os.path.join(lmptest.ROOT, "benchmarks", "trade.py")
 

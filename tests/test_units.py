@@ -11,13 +11,10 @@ factors ftm2v and mvv2e are 1 (units lj, si, cgs, micro, nano; LAMMPS' update.cp
 
 Run from the repository root:  /usr/bin/python3 -m unittest tests.test_units -v
 """
-import os
 import re
-import sys
 import unittest
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lmptest  # noqa: E402
+from tests import lmptest
 
 FTM2V_METAL = 1.0 / 1.0364269e-4  # LAMMPS' update.cpp, units metal
 

@@ -27,10 +27,9 @@ import unittest
 import xml.etree.ElementTree as ET
 from concurrent.futures import ThreadPoolExecutor
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lmptest  # noqa: E402
-import test_invariance as inv  # noqa: E402
-import test_restart as rst  # noqa: E402
+from tests import lmptest
+from tests import test_invariance as inv
+from tests import test_restart as rst
 
 SUPP = os.path.join(os.path.dirname(os.path.abspath(__file__)), "valgrind", "lammps-mpi.supp")
 CONTINUED = ("taitwater", "bond-kv-in-sph-liquid")

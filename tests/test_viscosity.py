@@ -15,14 +15,10 @@
 Run from the repository root:  /usr/bin/python3 -m unittest tests.test_viscosity -v
 """
 import math
-import os
 import re
-import sys
 import unittest
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lmptest  # noqa: E402
-import test_ab  # noqa: E402
+from tests import lmptest
 
 # the laws, written out here from the paper (Albano et al. 2021, Sec. 7), not from the code
 LAWS = {
@@ -205,7 +201,7 @@ print('SUMS', a.extract_compute('musum', 0, 0), b.extract_compute('musum', 0, 0)
         self.assertEqual((float(m.group(1)), float(m.group(2))), (24.0, 8.0))
 
 
-class ConstantLawAB(test_ab.ABCase):
+class ConstantLawAB(lmptest.ABCase):
     """`viscosity constant A` in the Morris form is upstream's sph/taitwater/morris with
     viscosity A; the lammps-dmp run keeps the deck's other pair viscosities, which the law
     replaces (so a law that was not applied would show)."""
@@ -213,7 +209,7 @@ class ConstantLawAB(test_ab.ABCase):
     def test_constant_law_equals_upstream_pair_viscosity(self):
         a = 7.0e-4
         for dim, np in ((2, 1), (2, 2), (3, 2)):
-            deck = test_ab.our_deck("morris.lmp", ["viscosity constant", "pair sph/taitwater/morris"] + test_ab.COMPUTES,
+            deck = lmptest.our_deck("morris.lmp", ["viscosity constant", "pair sph/taitwater/morris"] + lmptest.COMPUTES,
                                     dim=dim, visc11=a, visc22=a, visc12=a)
             deck.dmp_variables = {"visc11": 5.0e-4, "visc22": 1.0e-3, "visc12": 8.0e-4, "law_a": a}
             with self.subTest(dim=dim, np=np):

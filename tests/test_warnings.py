@@ -9,13 +9,10 @@ Each test also runs the deck written as meant and checks that it stays silent.
 
 Run from the repository root:  /usr/bin/python3 -m unittest tests.test_warnings -v
 """
-import os
 import re
-import sys
 import unittest
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lmptest  # noqa: E402
+from tests import lmptest
 
 BOX_2D = """
 dimension       2

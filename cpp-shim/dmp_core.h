@@ -57,7 +57,9 @@ typedef enum DmpFixStage {
 } DmpFixStage;
 
 /**
- * The SPH pair styles of the Rust core; crosses the C ABI (`dmp_pair_new`) as a C enum.
+ * The SPH pair styles of [`dmp_pair_new`]: the variants of [`PairKind`] (whose list is
+ * written by a macro, which cbindgen cannot read), matched to them in both directions by
+ * exhaustive matches, so that the compiler rejects a style added to one list and not the other.
  */
 typedef enum DmpPairKind {
   DmpPairKind_TaitWater,

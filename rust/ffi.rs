@@ -140,6 +140,49 @@ pub enum DmpFixStage {
     CheckStationary = 9,
 }
 
+/// The SPH pair styles of [`dmp_pair_new`]: the variants of [`PairKind`] (whose list is
+/// written by a macro, which cbindgen cannot read), matched to them in both directions by
+/// exhaustive matches, so that the compiler rejects a style added to one list and not the other.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DmpPairKind {
+    TaitWater,
+    TaitWaterMorris,
+    IdealGas,
+    Lj,
+    RhoSum,
+    HeatConduction,
+    NasgLiquid,
+}
+
+impl From<DmpPairKind> for PairKind {
+    fn from(k: DmpPairKind) -> PairKind {
+        match k {
+            DmpPairKind::TaitWater => PairKind::TaitWater,
+            DmpPairKind::TaitWaterMorris => PairKind::TaitWaterMorris,
+            DmpPairKind::IdealGas => PairKind::IdealGas,
+            DmpPairKind::Lj => PairKind::Lj,
+            DmpPairKind::RhoSum => PairKind::RhoSum,
+            DmpPairKind::HeatConduction => PairKind::HeatConduction,
+            DmpPairKind::NasgLiquid => PairKind::NasgLiquid,
+        }
+    }
+}
+
+impl From<PairKind> for DmpPairKind {
+    fn from(k: PairKind) -> DmpPairKind {
+        match k {
+            PairKind::TaitWater => DmpPairKind::TaitWater,
+            PairKind::TaitWaterMorris => DmpPairKind::TaitWaterMorris,
+            PairKind::IdealGas => DmpPairKind::IdealGas,
+            PairKind::Lj => DmpPairKind::Lj,
+            PairKind::RhoSum => DmpPairKind::RhoSum,
+            PairKind::HeatConduction => DmpPairKind::HeatConduction,
+            PairKind::NasgLiquid => DmpPairKind::NasgLiquid,
+        }
+    }
+}
+
 /// An SPH pair style instance, owned by its C++ `Pair`.
 pub struct DmpPair(SphPair);
 
@@ -331,7 +374,19 @@ macro_rules! c_enum {
     };
 }
 
-c_enum!(PairKind, PairKind::ALL, "pair kind");
+c_enum!(
+    DmpPairKind,
+    [
+        DmpPairKind::TaitWater,
+        DmpPairKind::TaitWaterMorris,
+        DmpPairKind::IdealGas,
+        DmpPairKind::Lj,
+        DmpPairKind::RhoSum,
+        DmpPairKind::HeatConduction,
+        DmpPairKind::NasgLiquid
+    ],
+    "pair kind"
+);
 c_enum!(AtomQuantity, AtomQuantity::ALL, "per-atom quantity");
 c_enum!(
     DmpFixStage,
@@ -472,7 +527,7 @@ unsafe fn virial_request<'a>(v: *const DmpVirial, nall: usize) -> VirialRequest<
 #[no_mangle]
 pub extern "C" fn dmp_pair_new(kind: c_int) -> *mut DmpPair {
     // SAFETY: no error pointer
-    unsafe { entry(std::ptr::null_mut(), || Ok(new_handle(DmpPair(SphPair::new(from_c(kind)?))))) }
+    unsafe { entry(std::ptr::null_mut(), || Ok(new_handle(DmpPair(SphPair::new(from_c::<DmpPairKind>(kind)?.into()))))) }
 }
 
 /// # Safety
@@ -1608,13 +1663,18 @@ mod tests {
 
     #[test]
     fn enum_values_from_c_are_checked() {
-        for (k, &kind) in PairKind::ALL.iter().enumerate() {
-            assert_eq!(from_c::<PairKind>(k as c_int).unwrap(), kind);
+        // every style, in both lists, under the same name
+        assert_eq!(<DmpPairKind as CEnum>::ALL.len(), PairKind::ALL.len());
+        for &kind in &PairKind::ALL {
+            let abi = DmpPairKind::from(kind);
+            assert_eq!(format!("{abi:?}"), format!("{kind:?}"));
+            assert_eq!(PairKind::from(abi), kind);
+            assert_eq!(from_c::<DmpPairKind>(abi as c_int).unwrap(), abi);
         }
         for bad in [-1, 7, 42, c_int::MAX, c_int::MIN] {
             assert!(dmp_pair_new(bad).is_null(), "pair kind {bad}");
         }
-        let p = dmp_pair_new(PairKind::TaitWater as c_int);
+        let p = dmp_pair_new(DmpPairKind::TaitWater as c_int);
         assert!(!p.is_null());
         // SAFETY: p came from dmp_pair_new
         unsafe { dmp_pair_free(p) };
@@ -1669,7 +1729,7 @@ mod tests {
         unsafe {
             assert!(!dmp_fix_sph(DmpFixStage::Setup as c_int, std::ptr::null(), &mut err));
             assert_eq!(text(&err), "lammps-dmp internal error: null integrator view pointer");
-            let p = dmp_pair_new(PairKind::TaitWater as c_int);
+            let p = dmp_pair_new(DmpPairKind::TaitWater as c_int);
             let list =
                 DmpNeighList { inum: 0, ilist: std::ptr::null(), numneigh: std::ptr::null(), firstneigh: std::ptr::null() };
             assert!(!dmp_pair_compute(p, std::ptr::null(), &list, std::ptr::null(), 3, 1, std::ptr::null(), &mut err));

@@ -70,7 +70,7 @@ def registered_styles():
     with open(REGISTER) as fh:
         src = fh.read()
     out = []
-    for m in re.finditer(r"const\s+\w+\s+(\w+)\[\]\s*=\s*\{(.*?)\n\};", src, re.S):
+    for m in re.finditer(r"const\s+[\w:<>]+\s+(\w+)\[\]\s*=\s*\{(.*?)\n\};", src, re.S):
         table, body = m.group(1), m.group(2)
         if table == "atom_styles":
             continue

@@ -274,6 +274,27 @@ bool dmp_pair_init_one(struct DmpPair *p, int i, int j, double *cut, struct DmpE
 bool dmp_pair_compute(struct DmpPair *p, const struct DmpAtoms *atoms, const struct DmpNeighList *list, const double *cutsq, int dimension, int newton, const struct DmpVirial *virial, struct DmpError *err);
 
 /**
+ * The first half of a compute of a style with per-atom viscosities ([`SphPair::prepare`]):
+ * 1 when it evaluated the owned atoms' laws, and the caller brings the ghosts' values from
+ * their owners (into [`dmp_pair_atom_viscosity`]'s array) before [`dmp_pair_compute`]; 0 when
+ * the style has nothing to prepare; -1 and `err` when an owned atom fails.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
+ */
+int dmp_pair_prepare(struct DmpPair *p, const struct DmpAtoms *atoms, struct DmpError *err);
+
+/**
+ * The per-atom viscosities of the last [`dmp_pair_prepare`], `nall` (local + ghost) of them,
+ * for the forward communication to fill the ghosts'; null and `err` when the style has no
+ * array of that length.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
+ */
+double *dmp_pair_atom_viscosity(struct DmpPair *p, int nall, struct DmpError *err);
+
+/**
  * Per type (ntypes + 1 rows of 3 doubles in `out`), over this rank's owned atoms: the largest
  * sound speed the style uses, −(the smallest density), the largest μ/ρ of atoms with a
  * viscosity law; −∞ where there are none. For the caller's MPI_MAX and [`dmp_pair_dt_check`].

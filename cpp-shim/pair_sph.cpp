@@ -25,6 +25,7 @@ PairSPH::PairSPH(LAMMPS *lmp, DmpPairKind kind_, const char *name_) :
 {
   restartinfo = 0;    // like upstream: coefficients are not stored in restart files
   single_enable = 0;
+  comm_forward = 1;    // per-atom viscosities of the ghosts
   if (!core) error->all(FLERR, std::string(name) + ": unknown pair kind");
 }
 
@@ -95,6 +96,26 @@ void PairSPH::compute(int eflag, int vflag)
   DmpNeighList l = neigh_view(list);
   DmpVirial v = {vflag_global ? virial : nullptr, (vflag_atom && vatom) ? vatom[0] : nullptr};
   DmpError err;
+  // per-atom viscosities: each rank evaluates its owned atoms' laws, the ghosts get their
+  // owners' values (every rank prepares, or none: the laws are the same everywhere)
+  int prepared = dmp_pair_prepare(core, &a, &err);
+  check_outcome(lmp, prepared >= 0, err, false);
+  if (prepared) {
+    atom_viscosity = dmp_pair_atom_viscosity(core, atom->nlocal + atom->nghost, &err);
+    check_outcome(lmp, atom_viscosity != nullptr, err, false);
+    compat::forward_comm(comm, this);
+  }
   check_outcome(lmp, dmp_pair_compute(core, &a, &l, cutsq[0], domain->dimension, force->newton_pair, &v, &err), err, false);
   if (vflag_fdotr) virial_fdotr_compute();
+}
+
+int PairSPH::pack_forward_comm(int n, int *list, double *buf, int, int *)
+{
+  return dmp_pack(n, list, atom_viscosity, 1, atom->nlocal + atom->nghost, buf);
+}
+
+void PairSPH::unpack_forward_comm(int n, int first, double *buf)
+{
+  if (dmp_unpack(n, first, buf, 1, atom_viscosity) < 0)
+    error->one(FLERR, std::string(name) + ": lammps-dmp internal error: forward communication of the atoms' viscosities");
 }

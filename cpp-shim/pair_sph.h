@@ -20,11 +20,16 @@ class PairSPH : public LAMMPS_NS::Pair {
   double init_one(int i, int j) override;
   // "dmp_pair": the Rust core, for computes that evaluate this style's equation of state
   void *extract(const char *str, int &dim) override;
+  // the ghosts' per-atom viscosities, from their owners
+  int pack_forward_comm(int n, int *list, double *buf, int pbc_flag, int *pbc) override;
+  void unpack_forward_comm(int n, int first, double *buf) override;
 
  protected:
   DmpPair *core;
   DmpPairKind kind;
   const char *name;    // "pair_style sph/..."
+  // the Rust core's per-atom viscosities (local + ghost) during a compute, for the forward communication
+  double *atom_viscosity = nullptr;
   void check_timestep();
 };
 

@@ -630,6 +630,46 @@ pub unsafe extern "C" fn dmp_pair_compute(
     }
 }
 
+/// The first half of a compute of a style with per-atom viscosities ([`SphPair::prepare`]):
+/// 1 when it evaluated the owned atoms' laws, and the caller brings the ghosts' values from
+/// their owners (into [`dmp_pair_atom_viscosity`]'s array) before [`dmp_pair_compute`]; 0 when
+/// the style has nothing to prepare; -1 and `err` when an owned atom fails.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_prepare(p: *mut DmpPair, atoms: *const DmpAtoms, err: *mut DmpError) -> c_int {
+    unsafe {
+        entry(err, || {
+            let pair = pair_ref(p)?;
+            Ok(pair.prepare(&particles(try_ref(atoms, "atoms")?))? as c_int)
+        })
+    }
+}
+
+/// The per-atom viscosities of the last [`dmp_pair_prepare`], `nall` (local + ghost) of them,
+/// for the forward communication to fill the ghosts'; null and `err` when the style has no
+/// array of that length.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_atom_viscosity(p: *mut DmpPair, nall: c_int, err: *mut DmpError) -> *mut f64 {
+    unsafe {
+        entry(err, || {
+            let a = pair_ref(p)?.atom_viscosity_mut();
+            if a.len() != count(nall) {
+                return Err(UserError(format!(
+                    "lammps-dmp internal error: {} per-atom viscosities for {} atoms",
+                    a.len(),
+                    count(nall)
+                )));
+            }
+            Ok(a.as_mut_ptr())
+        })
+    }
+}
+
 /// Per type (ntypes + 1 rows of 3 doubles in `out`), over this rank's owned atoms: the largest
 /// sound speed the style uses, −(the smallest density), the largest μ/ρ of atoms with a
 /// viscosity law; −∞ where there are none. For the caller's MPI_MAX and [`dmp_pair_dt_check`].

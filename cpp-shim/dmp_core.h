@@ -274,15 +274,17 @@ bool dmp_pair_init_one(struct DmpPair *p, int i, int j, double *cut, struct DmpE
 bool dmp_pair_compute(struct DmpPair *p, const struct DmpAtoms *atoms, const struct DmpNeighList *list, const double *cutsq, int dimension, int newton, const struct DmpVirial *virial, struct DmpError *err);
 
 /**
- * The first half of a compute of a style with per-atom viscosities ([`SphPair::prepare`]):
- * 1 when it evaluated the owned atoms' laws, and the caller brings the ghosts' values from
- * their owners (into [`dmp_pair_atom_viscosity`]'s array) before [`dmp_pair_compute`]; 0 when
- * the style has nothing to prepare; -1 and `err` when an owned atom fails.
+ * The first half of a compute of a style with per-atom viscosities ([`SphPair::prepare`]).
+ * `*ghosts_from_owners` is set first, and on every rank alike: 1 when the style has per-atom
+ * viscosities, and the caller brings the ghosts' values from their owners (into
+ * [`dmp_pair_atom_viscosity`]'s array, which then exists even if this call fails) before
+ * [`dmp_pair_compute`]; 0 when it has nothing to prepare. False and `err` when an owned atom
+ * fails.
  *
  * # Safety
  * The contract of every entry, in the documentation at the top of rust/ffi.rs.
  */
-int dmp_pair_prepare(struct DmpPair *p, const struct DmpAtoms *atoms, struct DmpError *err);
+bool dmp_pair_prepare(struct DmpPair *p, const struct DmpAtoms *atoms, int *ghosts_from_owners, struct DmpError *err);
 
 /**
  * The per-atom viscosities of the last [`dmp_pair_prepare`], `nall` (local + ghost) of them,

@@ -17,6 +17,8 @@
 #include <climits>
 #include <cstdio>
 #include <cstring>
+#include <deque>
+#include <map>
 #include <mpi.h>
 #include <string>
 #include <sys/types.h>
@@ -199,6 +201,90 @@ void report_dt_check(LAMMPS *lmp, int outcome, const DmpError &warning, const Dm
 {
   check_outcome(lmp, outcome >= 0, err);
   if (outcome == 1 && lmp->comm->me == 0) lmp->error->warning(FLERR, warning.text);
+}
+
+// ---------------------------------------------------------------------------------------
+// deferred per-atom checks
+
+namespace {
+// one deferred check: this rank's outcome, and the lowest failing rank once it is known
+struct Deferred {
+  MPI_Request request = MPI_REQUEST_NULL;
+  int mine = INT_MAX, first = INT_MAX;
+  DmpError err;
+};
+
+// per instance, the checks begun and not yet settled, in the order all ranks began them
+std::map<LAMMPS *, std::deque<Deferred>> &deferred()
+{
+  static std::map<LAMMPS *, std::deque<Deferred>> d;
+  return d;
+}
+
+const char *const CHECKS_FIX_ID = "DMP_CHECKS";
+
+// The internal fix that settles the deferred checks: after the forces of every step (and
+// minimizer iteration) and at the setup of every run. No user style: see require_deferred_checks.
+class FixDeferredChecks : public Fix {
+ public:
+  FixDeferredChecks(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {}
+  int setmask() override { return FixConst::POST_FORCE | FixConst::MIN_POST_FORCE; }
+  void setup(int) override { settle_deferred_checks(lmp); }
+  void min_setup(int) override { settle_deferred_checks(lmp); }
+  void post_force(int) override { settle_deferred_checks(lmp); }
+  void min_post_force(int) override { settle_deferred_checks(lmp); }
+};
+
+Fix *create_fix_deferred_checks(LAMMPS *lmp, int narg, char **arg)
+{
+  return new FixDeferredChecks(lmp, narg, arg);
+}
+}    // namespace
+
+void require_deferred_checks(LAMMPS *lmp)
+{
+  if (lmp->comm->nprocs == 1 || lmp->modify->find_fix(CHECKS_FIX_ID) >= 0) return;
+  auto &map = *lmp->modify->fix_map;
+  map[CHECKS_FIX_ID] = &create_fix_deferred_checks;
+  lmp->modify->add_fix(std::string(CHECKS_FIX_ID) + " all " + CHECKS_FIX_ID);
+  map.erase(CHECKS_FIX_ID);
+}
+
+void check_outcome_deferred(LAMMPS *lmp, bool ok, const DmpError &err)
+{
+  // one rank: nothing to wait for; without the fix (unfix'ed) nothing would settle it
+  if (lmp->comm->nprocs == 1 || lmp->modify->find_fix(CHECKS_FIX_ID) < 0) {
+    error_all_if_any(lmp, ok, err);
+    return;
+  }
+  auto &mine = deferred()[lmp];
+  mine.emplace_back();
+  Deferred &d = mine.back();
+  if (!ok) {
+    d.mine = lmp->comm->me;
+    d.err = err;
+  }
+  MPI_Iallreduce(&d.mine, &d.first, 1, MPI_INT, MPI_MIN, lmp->world, &d.request);
+}
+
+void settle_deferred_checks(LAMMPS *lmp)
+{
+  auto it = deferred().find(lmp);
+  if (it == deferred().end()) return;
+  while (!it->second.empty()) {
+    Deferred d = it->second.front();
+    MPI_Wait(&it->second.front().request, MPI_STATUS_IGNORE);
+    d.first = it->second.front().first;
+    it->second.pop_front();
+    if (d.first == INT_MAX) continue;
+    // the rest were begun after the failure: drop them (every rank does) and report it
+    it->second.clear();
+    char text[sizeof d.err.text];
+    if (lmp->comm->me == d.first) memcpy(text, d.err.text, sizeof text);
+    MPI_Bcast(text, sizeof text, MPI_CHAR, d.first, lmp->world);
+    text[sizeof text - 1] = 0;
+    lmp->error->all(FLERR, std::string(text) + " (found on proc " + std::to_string(d.first) + ")");
+  }
 }
 
 // A screen for an instance that has none (-screen none): lines that start with "ERROR" go to

@@ -87,6 +87,23 @@ void check_outcome(LAMMPS_NS::LAMMPS *lmp, bool ok, const DmpError &err, bool sa
 // error->all on failure (-1), the warning from rank 0 when the check gave one (1).
 void report_dt_check(LAMMPS_NS::LAMMPS *lmp, int outcome, const DmpError &warning, const DmpError &err);
 
+// The end of a pair compute's per-atom check (ok: this rank found nothing), without a wait of
+// its own: on one rank an error is raised at once; on several, this rank's outcome enters a
+// non-blocking MPI_Iallreduce that the ranks complete where they wait for each other anyway,
+// after LAMMPS' reverse communication (the post_force of the internal fix DMP_CHECKS, see
+// require_deferred_checks), at the setup of a run, or before the next deferred check. If a
+// rank failed, every rank then calls error->all with the lowest failing rank's message, before
+// anything of that step is integrated or printed. Every rank must call it.
+void check_outcome_deferred(LAMMPS_NS::LAMMPS *lmp, bool ok, const DmpError &err);
+
+// Complete this instance's deferred checks (every rank calls it); see check_outcome_deferred.
+void settle_deferred_checks(LAMMPS_NS::LAMMPS *lmp);
+
+// Make the internal fix DMP_CHECKS that settles the deferred checks after each force
+// evaluation, unless it exists (from a pair style's init_style, so that it is made before
+// Modify::init of the run).
+void require_deferred_checks(LAMMPS_NS::LAMMPS *lmp);
+
 // For an instance without a screen (-screen none): a screen that passes ERROR lines to stderr
 // and drops the rest. Returns 1 if installed, 0 if the instance has a screen, -1 on failure.
 int errors_to_stderr(LAMMPS_NS::LAMMPS *lmp);

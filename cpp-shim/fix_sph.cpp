@@ -105,9 +105,11 @@ void FixSPH::setup_pre_force(int)
 }
 
 // After the setup force evaluation: a NaN or infinity in the force or rates is reported now,
-// at step 0 of the run, not by the first step that integrates it.
+// at step 0 of the run, not by the first step that integrates it. A pair style's own error
+// of that evaluation comes first: it names the atom the NaN came from.
 void FixSPH::setup(int)
 {
+  settle_deferred_checks(lmp);
   stage(stationary ? DmpFixStage_CheckStationary : DmpFixStage_CheckMoving);
 }
 

@@ -57,6 +57,7 @@ void PairSPH::init_style()
   DmpError err;
   check_outcome(lmp, dmp_pair_init(core, viscosity_rules_at_init(lmp), &err), err);
   compat::request_neighbor_list(this, neighbor, instance_me);
+  require_deferred_checks(lmp);
   check_timestep();
 }
 
@@ -97,15 +98,18 @@ void PairSPH::compute(int eflag, int vflag)
   DmpVirial v = {vflag_global ? virial : nullptr, (vflag_atom && vatom) ? vatom[0] : nullptr};
   DmpError err;
   // per-atom viscosities: each rank evaluates its owned atoms' laws, the ghosts get their
-  // owners' values (every rank prepares, or none: the laws are the same everywhere)
-  int prepared = dmp_pair_prepare(core, &a, &err);
-  check_outcome(lmp, prepared >= 0, err, false);
-  if (prepared) {
-    atom_viscosity = dmp_pair_atom_viscosity(core, atom->nlocal + atom->nghost, &err);
-    check_outcome(lmp, atom_viscosity != nullptr, err, false);
+  // owners' values (every rank communicates, or none: the laws are the same everywhere)
+  int from_owners = 0;
+  bool ok = dmp_pair_prepare(core, &a, &from_owners, &err);
+  if (from_owners) {
+    DmpError lost;
+    atom_viscosity = dmp_pair_atom_viscosity(core, atom->nlocal + atom->nghost, &lost);
+    if (!atom_viscosity) error->one(FLERR, lost.text);
     compat::forward_comm(comm, this);
   }
-  check_outcome(lmp, dmp_pair_compute(core, &a, &l, cutsq[0], domain->dimension, force->newton_pair, &v, &err), err, false);
+  if (ok) ok = dmp_pair_compute(core, &a, &l, cutsq[0], domain->dimension, force->newton_pair, &v, &err);
+  // the ranks agree on the outcome where they wait for each other anyway
+  check_outcome_deferred(lmp, ok, err);
   if (vflag_fdotr) virial_fdotr_compute();
 }
 

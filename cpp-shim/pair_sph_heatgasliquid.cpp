@@ -61,6 +61,7 @@ void PairSPHHeatGasLiquid::init_style()
   DmpError err;
   check_outcome(lmp, dmp_heatgasliquid_init(core, &err), err);
   compat::request_neighbor_list(this, neighbor, instance_me);
+  require_deferred_checks(lmp);
   check_timestep();
 }
 
@@ -94,5 +95,6 @@ void PairSPHHeatGasLiquid::compute(int eflag, int vflag)
   DmpAtoms a = atoms_view(atom);
   DmpNeighList l = neigh_view(list);
   DmpError err;
-  check_outcome(lmp, dmp_heatgasliquid_compute(core, &a, &l, cutsq[0], domain->dimension, force->newton_pair, &err), err, false);
+  bool ok = dmp_heatgasliquid_compute(core, &a, &l, cutsq[0], domain->dimension, force->newton_pair, &err);
+  check_outcome_deferred(lmp, ok, err);    // the ranks agree where they wait for each other anyway
 }

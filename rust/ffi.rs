@@ -630,19 +630,28 @@ pub unsafe extern "C" fn dmp_pair_compute(
     }
 }
 
-/// The first half of a compute of a style with per-atom viscosities ([`SphPair::prepare`]):
-/// 1 when it evaluated the owned atoms' laws, and the caller brings the ghosts' values from
-/// their owners (into [`dmp_pair_atom_viscosity`]'s array) before [`dmp_pair_compute`]; 0 when
-/// the style has nothing to prepare; -1 and `err` when an owned atom fails.
+/// The first half of a compute of a style with per-atom viscosities ([`SphPair::prepare`]).
+/// `*ghosts_from_owners` is set first, and on every rank alike: 1 when the style has per-atom
+/// viscosities, and the caller brings the ghosts' values from their owners (into
+/// [`dmp_pair_atom_viscosity`]'s array, which then exists even if this call fails) before
+/// [`dmp_pair_compute`]; 0 when it has nothing to prepare. False and `err` when an owned atom
+/// fails.
 ///
 /// # Safety
 /// The contract of every entry, in the documentation at the top of rust/ffi.rs.
 #[no_mangle]
-pub unsafe extern "C" fn dmp_pair_prepare(p: *mut DmpPair, atoms: *const DmpAtoms, err: *mut DmpError) -> c_int {
+pub unsafe extern "C" fn dmp_pair_prepare(
+    p: *mut DmpPair,
+    atoms: *const DmpAtoms,
+    ghosts_from_owners: *mut c_int,
+    err: *mut DmpError,
+) -> bool {
     unsafe {
-        entry(err, || {
+        guard(err, || {
             let pair = pair_ref(p)?;
-            Ok(pair.prepare(&particles(try_ref(atoms, "atoms")?))? as c_int)
+            *try_mut(ghosts_from_owners, "ghosts_from_owners")? = pair.uses_atom_viscosity() as c_int;
+            pair.prepare(&particles(try_ref(atoms, "atoms")?))?;
+            Ok(())
         })
     }
 }

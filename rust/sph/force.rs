@@ -133,6 +133,8 @@ impl<E: EquationOfState, M: ViscousTerm> PairStyle for ForceStyle<E, M> {
         if !self.uses_atom_viscosity() {
             return Ok(false);
         }
+        // the array the ghosts' values arrive in exists even when an owned atom fails below
+        self.visc_atom.resize(p.x.len(), f64::NAN);
         self.fill_state(p)?;
         self.fill_viscosity(p, p.nlocal)?;
         self.prepared = true;

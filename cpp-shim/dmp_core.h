@@ -57,9 +57,9 @@ typedef enum DmpFixStage {
 } DmpFixStage;
 
 /**
- * The SPH pair styles of [`dmp_pair_new`]: the variants of [`PairKind`] (whose list is
- * written by a macro, which cbindgen cannot read), matched to them in both directions by
- * exhaustive matches, so that the compiler rejects a style added to one list and not the other.
+ * The SPH pair styles of the Rust core, one variant each; crosses the C ABI (`dmp_pair_new`)
+ * as the C enum `DmpPairKind` of dmp_core.h. Every variant has its line in the registry below
+ * (the compiler checks it: the registry's matches are exhaustive).
  */
 typedef enum DmpPairKind {
   DmpPairKind_TaitWater,
@@ -227,6 +227,15 @@ extern "C" {
  * Create a pair style of kind `kind` (a `DmpPairKind`); null for a value that is none.
  */
 struct DmpPair *dmp_pair_new(int kind);
+
+/**
+ * "pair_style <name>" of the pair style, for the shim's messages: valid while the handle
+ * lives; null for a null handle.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi.rs.
+ */
+const char *dmp_pair_label(const struct DmpPair *p);
 
 /**
  * # Safety

@@ -20,8 +20,8 @@
 using namespace LAMMPS_NS;
 using namespace dmp;
 
-PairSPH::PairSPH(LAMMPS *lmp, DmpPairKind kind_, const char *name_) :
-    Pair(lmp), core(dmp_pair_new(kind_)), kind(kind_), name(name_)
+PairSPH::PairSPH(LAMMPS *lmp, DmpPairKind kind_) :
+    Pair(lmp), core(dmp_pair_new(kind_)), kind(kind_), name(core ? dmp_pair_label(core) : "pair_style sph")
 {
   restartinfo = 0;    // like upstream: coefficients are not stored in restart files
   single_enable = 0;

@@ -11,7 +11,8 @@ namespace dmp {
 
 class PairSPH : public LAMMPS_NS::Pair {
  public:
-  PairSPH(LAMMPS_NS::LAMMPS *lmp, DmpPairKind kind, const char *name);
+  // the style of `kind`; its name comes from the Rust core's registry
+  PairSPH(LAMMPS_NS::LAMMPS *lmp, DmpPairKind kind);
   ~PairSPH() override;
   void compute(int eflag, int vflag) override;
   void settings(int narg, char **arg) override;
@@ -27,7 +28,7 @@ class PairSPH : public LAMMPS_NS::Pair {
  protected:
   DmpPair *core;
   DmpPairKind kind;
-  const char *name;    // "pair_style sph/..."
+  const char *name;    // "pair_style sph/...", owned by the core
   // the Rust core's per-atom viscosities (local + ghost) during a compute, for the forward communication
   double *atom_viscosity = nullptr;
   void check_timestep();

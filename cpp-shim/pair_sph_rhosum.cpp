@@ -30,7 +30,7 @@ struct HybridPeek : public PairHybrid {
 };
 }    // namespace
 
-PairSPHRhoSum::PairSPHRhoSum(LAMMPS *lmp) : PairSPH(lmp, DmpPairKind_RhoSum, "pair_style sph/rhosum"), frozen(0), warned_order(false)
+PairSPHRhoSum::PairSPHRhoSum(LAMMPS *lmp) : PairSPH(lmp, DmpPairKind_RhoSum), frozen(0), warned_order(false)
 {
   comm_forward = 1;
   comm_reverse = 1;

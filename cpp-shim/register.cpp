@@ -43,14 +43,9 @@ using namespace dmp;
 
 namespace {
 
-template <DmpPairKind KIND> Pair *create_pair(LAMMPS *lmp);
-template <> Pair *create_pair<DmpPairKind_TaitWater>(LAMMPS *lmp) { return new PairSPH(lmp, DmpPairKind_TaitWater, "pair_style sph/taitwater"); }
-template <> Pair *create_pair<DmpPairKind_TaitWaterMorris>(LAMMPS *lmp) { return new PairSPH(lmp, DmpPairKind_TaitWaterMorris, "pair_style sph/taitwater/morris"); }
-template <> Pair *create_pair<DmpPairKind_IdealGas>(LAMMPS *lmp) { return new PairSPH(lmp, DmpPairKind_IdealGas, "pair_style sph/idealgas"); }
-template <> Pair *create_pair<DmpPairKind_Lj>(LAMMPS *lmp) { return new PairSPH(lmp, DmpPairKind_Lj, "pair_style sph/lj"); }
+// the SPH pair style of KIND (sph/rhosum has a class of its own)
+template <DmpPairKind KIND> Pair *create_pair(LAMMPS *lmp) { return new PairSPH(lmp, KIND); }
 template <> Pair *create_pair<DmpPairKind_RhoSum>(LAMMPS *lmp) { return new PairSPHRhoSum(lmp); }
-template <> Pair *create_pair<DmpPairKind_HeatConduction>(LAMMPS *lmp) { return new PairSPH(lmp, DmpPairKind_HeatConduction, "pair_style sph/heatconduction"); }
-template <> Pair *create_pair<DmpPairKind_NasgLiquid>(LAMMPS *lmp) { return new PairSPH(lmp, DmpPairKind_NasgLiquid, "pair_style sph/nasgliquid"); }
 
 // One style: its name, its pre-2020 `meso` alias (null: none, for styles newer than the
 // rename) and its creator, of the type of its kind's registry.

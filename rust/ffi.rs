@@ -34,7 +34,7 @@
 //! because on LAMMPS 4 Feb 2025 an `ERROR:` is a C++ exception that travels through them to
 //! lmp's `main()` (a `catch_unwind` there would turn it into an abort).
 
-use std::ffi::{c_char, c_int, c_void, CStr};
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use crate::args::UserError;
@@ -140,51 +140,8 @@ pub enum DmpFixStage {
     CheckStationary = 9,
 }
 
-/// The SPH pair styles of [`dmp_pair_new`]: the variants of [`PairKind`] (whose list is
-/// written by a macro, which cbindgen cannot read), matched to them in both directions by
-/// exhaustive matches, so that the compiler rejects a style added to one list and not the other.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum DmpPairKind {
-    TaitWater,
-    TaitWaterMorris,
-    IdealGas,
-    Lj,
-    RhoSum,
-    HeatConduction,
-    NasgLiquid,
-}
-
-impl From<DmpPairKind> for PairKind {
-    fn from(k: DmpPairKind) -> PairKind {
-        match k {
-            DmpPairKind::TaitWater => PairKind::TaitWater,
-            DmpPairKind::TaitWaterMorris => PairKind::TaitWaterMorris,
-            DmpPairKind::IdealGas => PairKind::IdealGas,
-            DmpPairKind::Lj => PairKind::Lj,
-            DmpPairKind::RhoSum => PairKind::RhoSum,
-            DmpPairKind::HeatConduction => PairKind::HeatConduction,
-            DmpPairKind::NasgLiquid => PairKind::NasgLiquid,
-        }
-    }
-}
-
-impl From<PairKind> for DmpPairKind {
-    fn from(k: PairKind) -> DmpPairKind {
-        match k {
-            PairKind::TaitWater => DmpPairKind::TaitWater,
-            PairKind::TaitWaterMorris => DmpPairKind::TaitWaterMorris,
-            PairKind::IdealGas => DmpPairKind::IdealGas,
-            PairKind::Lj => DmpPairKind::Lj,
-            PairKind::RhoSum => DmpPairKind::RhoSum,
-            PairKind::HeatConduction => DmpPairKind::HeatConduction,
-            PairKind::NasgLiquid => DmpPairKind::NasgLiquid,
-        }
-    }
-}
-
 /// An SPH pair style instance, owned by its C++ `Pair`.
-pub struct DmpPair(SphPair);
+pub struct DmpPair(SphPair, CString);
 
 // ---------------------------------------------------------------------------------------
 // the boundary: one wrapper for every entry, checked pointers, checked enums
@@ -374,19 +331,7 @@ macro_rules! c_enum {
     };
 }
 
-c_enum!(
-    DmpPairKind,
-    [
-        DmpPairKind::TaitWater,
-        DmpPairKind::TaitWaterMorris,
-        DmpPairKind::IdealGas,
-        DmpPairKind::Lj,
-        DmpPairKind::RhoSum,
-        DmpPairKind::HeatConduction,
-        DmpPairKind::NasgLiquid
-    ],
-    "pair kind"
-);
+c_enum!(PairKind, PairKind::ALL, "pair kind");
 c_enum!(AtomQuantity, AtomQuantity::ALL, "per-atom quantity");
 c_enum!(
     DmpFixStage,
@@ -527,7 +472,23 @@ unsafe fn virial_request<'a>(v: *const DmpVirial, nall: usize) -> VirialRequest<
 #[no_mangle]
 pub extern "C" fn dmp_pair_new(kind: c_int) -> *mut DmpPair {
     // SAFETY: no error pointer
-    unsafe { entry(std::ptr::null_mut(), || Ok(new_handle(DmpPair(SphPair::new(from_c::<DmpPairKind>(kind)?.into()))))) }
+    unsafe {
+        entry(std::ptr::null_mut(), || {
+            let kind = from_c::<PairKind>(kind)?;
+            let label = CString::new(format!("pair_style {}", kind.name())).expect("style names have no NUL");
+            Ok(new_handle(DmpPair(SphPair::new(kind), label)))
+        })
+    }
+}
+
+/// "pair_style <name>" of the pair style, for the shim's messages: valid while the handle
+/// lives; null for a null handle.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_label(p: *const DmpPair) -> *const c_char {
+    unsafe { p.as_ref() }.map_or(std::ptr::null(), |h| h.1.as_ptr())
 }
 
 /// # Safety
@@ -1712,18 +1673,14 @@ mod tests {
 
     #[test]
     fn enum_values_from_c_are_checked() {
-        // every style, in both lists, under the same name
-        assert_eq!(<DmpPairKind as CEnum>::ALL.len(), PairKind::ALL.len());
+        // every style comes back from its C value
         for &kind in &PairKind::ALL {
-            let abi = DmpPairKind::from(kind);
-            assert_eq!(format!("{abi:?}"), format!("{kind:?}"));
-            assert_eq!(PairKind::from(abi), kind);
-            assert_eq!(from_c::<DmpPairKind>(abi as c_int).unwrap(), abi);
+            assert_eq!(from_c::<PairKind>(kind as c_int).unwrap(), kind);
         }
         for bad in [-1, 7, 42, c_int::MAX, c_int::MIN] {
             assert!(dmp_pair_new(bad).is_null(), "pair kind {bad}");
         }
-        let p = dmp_pair_new(DmpPairKind::TaitWater as c_int);
+        let p = dmp_pair_new(PairKind::TaitWater as c_int);
         assert!(!p.is_null());
         // SAFETY: p came from dmp_pair_new
         unsafe { dmp_pair_free(p) };
@@ -1778,7 +1735,7 @@ mod tests {
         unsafe {
             assert!(!dmp_fix_sph(DmpFixStage::Setup as c_int, std::ptr::null(), &mut err));
             assert_eq!(text(&err), "lammps-dmp internal error: null integrator view pointer");
-            let p = dmp_pair_new(DmpPairKind::TaitWater as c_int);
+            let p = dmp_pair_new(PairKind::TaitWater as c_int);
             let list =
                 DmpNeighList { inum: 0, ilist: std::ptr::null(), numneigh: std::ptr::null(), firstneigh: std::ptr::null() };
             assert!(!dmp_pair_compute(p, std::ptr::null(), &list, std::ptr::null(), 3, 1, std::ptr::null(), &mut err));

@@ -16,18 +16,25 @@ use super::{NeighborList, Particles, Rates};
 use crate::args::{Args, Bound, Result, UserError};
 use std::ops::RangeInclusive;
 
-/// The registry: each SPH pair style of the [`SphPair`] handle, as `PairKind` variant, LAMMPS
-/// name and the type that implements it ([`PairStyle`]). A new style is one line here (and
-/// its creator line in cpp-shim/register.cpp, which passes the `PairKind`).
+/// The SPH pair styles of the Rust core, one variant each; crosses the C ABI (`dmp_pair_new`)
+/// as the C enum `DmpPairKind` of dmp_core.h. Every variant has its line in the registry below
+/// (the compiler checks it: the registry's matches are exhaustive).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PairKind {
+    TaitWater,
+    TaitWaterMorris,
+    IdealGas,
+    Lj,
+    RhoSum,
+    HeatConduction,
+    NasgLiquid,
+}
+
+/// The registry: each [`PairKind`] with its LAMMPS name and the type that implements it
+/// ([`PairStyle`]).
 macro_rules! pair_styles {
     ($($kind:ident = $name:literal => $style:ty,)*) => {
-        /// The SPH pair styles of the Rust core; crosses the C ABI (`dmp_pair_new`) as a C enum.
-        #[repr(C)]
-        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-        pub enum PairKind {
-            $($kind,)*
-        }
-
         impl PairKind {
             pub const ALL: [PairKind; [$(stringify!($kind)),*].len()] = [$(PairKind::$kind,)*];
 

@@ -4,8 +4,19 @@
 //! Conventions (as LAMMPS' SPH package): Δx = x_i − x_j, Δv = v_i − v_j with the extrapolated
 //! velocities, F_ij = (1/r) dW/dr of the Lucy kernel (negative), and half neighbour lists
 //! where the j atom gets the opposite contribution when it is owned or newton is on.
-//! The floating-point operations follow upstream's order so that results agree bit for bit.
+//!
+//! The loops are vectorised ([`simd`]): they take [`LANES`] neighbours of an atom at a time
+//! and run on the widest instruction set the CPU has, chosen once at run time. They compute
+//! per-atom quantities once per atom (1/ρ) and divide at most once per pair, so their results
+//! differ from upstream's in the last bits (the A/B tests' tolerances), not bit for bit; they
+//! are the same on every run, every instruction set and every machine for the same neighbour
+//! lists.
 
+mod simd;
+
+use std::marker::PhantomData;
+
+use self::simd::{Isa, Job, Lanes, LANES};
 use super::kernel::{wendland_w0, wendland_w_sq, Dim, Kernel};
 use super::lj::lennard_jones_lrc;
 use super::tally::Tally;
@@ -99,6 +110,10 @@ pub trait Viscous {
     fn alpha(&self, pc: &PairConst, ai: f64, j: usize) -> f64;
     /// Morris' μ_i + μ_j (2μ with the type pair's μ).
     fn mu_sum(&self, pc: &PairConst, ai: f64, j: usize) -> f64;
+    /// [`Self::alpha`] of a chunk's lanes: neighbours `js`, type pairs `pc`.
+    fn alpha_lanes(&self, pc: &PairLanes, ai: f64, js: &[usize; LANES]) -> Lanes;
+    /// [`Self::mu_sum`] of a chunk's lanes.
+    fn mu_sum_lanes(&self, pc: &PairLanes, ai: f64, js: &[usize; LANES]) -> Lanes;
     /// The same for `nall` atoms, with per-atom arrays cut to that length (so that the loop's
     /// one check of j covers them too).
     fn fit(&self, nall: usize) -> Self;
@@ -125,6 +140,14 @@ impl Viscous for Inviscid {
         0.0
     }
     #[inline(always)]
+    fn alpha_lanes(&self, _pc: &PairLanes, _ai: f64, _js: &[usize; LANES]) -> Lanes {
+        [0.0; LANES]
+    }
+    #[inline(always)]
+    fn mu_sum_lanes(&self, _pc: &PairLanes, _ai: f64, _js: &[usize; LANES]) -> Lanes {
+        [0.0; LANES]
+    }
+    #[inline(always)]
     fn fit(&self, _nall: usize) -> Self {
         Inviscid
     }
@@ -142,6 +165,14 @@ impl Viscous for TypePairViscosity {
     #[inline(always)]
     fn mu_sum(&self, pc: &PairConst, _ai: f64, _j: usize) -> f64 {
         2.0 * pc.param
+    }
+    #[inline(always)]
+    fn alpha_lanes(&self, pc: &PairLanes, _ai: f64, _js: &[usize; LANES]) -> Lanes {
+        pc.param
+    }
+    #[inline(always)]
+    fn mu_sum_lanes(&self, pc: &PairLanes, _ai: f64, _js: &[usize; LANES]) -> Lanes {
+        pc.param.map(|m| 2.0 * m)
     }
     #[inline(always)]
     fn fit(&self, _nall: usize) -> Self {
@@ -184,6 +215,24 @@ impl<const EVERY_PAIR: bool> Viscous for AtomViscosity<'_, EVERY_PAIR> {
         }
     }
     #[inline(always)]
+    fn alpha_lanes(&self, pc: &PairLanes, ai: f64, js: &[usize; LANES]) -> Lanes {
+        let mut r = [0.0; LANES];
+        for l in 0..LANES {
+            let own = pc.four_ih[l] * (ai + self.a[js[l]]);
+            r[l] = if EVERY_PAIR || pc.law[l] { own } else { pc.param[l] };
+        }
+        r
+    }
+    #[inline(always)]
+    fn mu_sum_lanes(&self, pc: &PairLanes, ai: f64, js: &[usize; LANES]) -> Lanes {
+        let mut r = [0.0; LANES];
+        for l in 0..LANES {
+            let own = ai + self.a[js[l]];
+            r[l] = if EVERY_PAIR || pc.law[l] { own } else { 2.0 * pc.param[l] };
+        }
+        r
+    }
+    #[inline(always)]
     fn fit(&self, nall: usize) -> Self {
         AtomViscosity { a: &self.a[..nall] }
     }
@@ -215,7 +264,8 @@ fn neighbour<'r>(
 }
 
 /// The neighbours of the atom at `xi` within the cutoff of their type pair, as [`neighbour`]
-/// gives them (an r² that is not below the cutoff, NaN aside, skips the neighbour).
+/// gives them (an r² that is not below the cutoff, NaN aside, skips the neighbour), one at a
+/// time (for `sph/heatgasliquid` and the scalar reference of the tests).
 #[inline(always)]
 pub(crate) fn within_cutoff<'a>(
     xi: [f64; 3],
@@ -227,10 +277,107 @@ pub(crate) fn within_cutoff<'a>(
     neigh.iter().map(move |&jraw| neighbour(xi, row, x, typ, jraw)).filter(|&(_, _, rsq, pc)| !(rsq >= pc.cutsq))
 }
 
-/// `x` if `keep`, else +0.0, without a branch (a select of the bits: exact).
+/// The [`PairConst`] of a chunk's lanes, field by field.
+#[derive(Clone, Copy)]
+pub struct PairLanes {
+    pub cutsq: Lanes,
+    pub h: Lanes,
+    pub ih: Lanes,
+    pub ihsq: Lanes,
+    pub eps_h2: Lanes,
+    pub param: Lanes,
+    pub four_ih: Lanes,
+    pub lrc: Lanes,
+    pub jmass: Lanes,
+    pub mimj: Lanes,
+    pub mred2: Lanes,
+    pub law: [bool; LANES],
+}
+
+impl PairLanes {
+    /// The constants of the type pairs (`itype`, t[l]) from `row`: one broadcast value for the
+    /// whole chunk when its neighbours share a type (the common case), else lane by lane.
+    /// (Fields a loop does not read cost nothing: the compiler drops them.)
+    #[inline(always)]
+    fn of(row: &[PairConst], t: &[usize; LANES]) -> Self {
+        if simd::one_type(t) {
+            let pc = &row[t[0]];
+            PairLanes {
+                cutsq: [pc.cutsq; LANES],
+                h: [pc.h; LANES],
+                ih: [pc.ih; LANES],
+                ihsq: [pc.ihsq; LANES],
+                eps_h2: [pc.eps_h2; LANES],
+                param: [pc.param; LANES],
+                four_ih: [pc.four_ih; LANES],
+                lrc: [pc.lrc; LANES],
+                jmass: [pc.jmass; LANES],
+                mimj: [pc.mimj; LANES],
+                mred2: [pc.mred2; LANES],
+                law: [pc.law; LANES],
+            }
+        } else {
+            let pc: [&PairConst; LANES] = std::array::from_fn(|l| &row[t[l]]);
+            PairLanes {
+                cutsq: pc.map(|p| p.cutsq),
+                h: pc.map(|p| p.h),
+                ih: pc.map(|p| p.ih),
+                ihsq: pc.map(|p| p.ihsq),
+                eps_h2: pc.map(|p| p.eps_h2),
+                param: pc.map(|p| p.param),
+                four_ih: pc.map(|p| p.four_ih),
+                lrc: pc.map(|p| p.lrc),
+                jmass: pc.map(|p| p.jmass),
+                mimj: pc.map(|p| p.mimj),
+                mred2: pc.map(|p| p.mred2),
+                law: pc.map(|p| p.law),
+            }
+        }
+    }
+}
+
+/// Δx = x_i − x_j and r² of the chunk's lanes (+∞ in the lanes without a neighbour, which
+/// every cutoff test then drops), and the lanes' atom types.
 #[inline(always)]
-fn keep_if(keep: bool, x: f64) -> f64 {
-    f64::from_bits(x.to_bits() & (keep as u64).wrapping_neg())
+fn gather_del(
+    xi: [f64; 3],
+    x: &[[f64; 3]],
+    typ: &[i32],
+    js: &[usize; LANES],
+    valid: &[bool; LANES],
+) -> ([Lanes; 3], Lanes, [usize; LANES]) {
+    let mut del = [[0.0; LANES]; 3];
+    let mut t = [0usize; LANES];
+    for l in 0..LANES {
+        let xj = x[js[l]];
+        del[0][l] = xi[0] - xj[0];
+        del[1][l] = xi[1] - xj[1];
+        del[2][l] = xi[2] - xj[2];
+        t[l] = typ[js[l]] as usize;
+    }
+    let mut rsq = [0.0; LANES];
+    for l in 0..LANES {
+        let r = del[0][l] * del[0][l] + del[1][l] * del[1][l] + del[2][l] * del[2][l];
+        rsq[l] = if valid[l] { r } else { f64::INFINITY };
+    }
+    (del, rsq, t)
+}
+
+/// The kernel's (1/r) dW/dr in every lane (`K::fd` of the lane's type pair).
+#[inline(always)]
+fn kernel_lanes<K: Kernel>(h: &Lanes, rsq: &Lanes, ih: &Lanes, ihsq: &Lanes) -> Lanes {
+    let mut w = [0.0; LANES];
+    for l in 0..LANES {
+        w[l] = K::fd(h[l], rsq[l], ih[l], ihsq[l]);
+    }
+    w
+}
+
+/// Whether the lane is within its cutoff: r² not at or beyond cut² (NaN is kept, so that the
+/// pair styles' checks report it).
+#[inline(always)]
+fn inside(rsq: f64, cutsq: f64) -> bool {
+    !(rsq >= cutsq)
 }
 
 /// Momentum, continuity and energy equations with Monaghan's artificial viscosity
@@ -243,8 +390,10 @@ fn keep_if(keep: bool, x: f64) -> f64 {
 /// With `LJ_LRC` the long-range correction of the truncated LJ fluid (`PairConst::lrc`) is
 /// added once to each particle's P/ρ². α_ij comes from `visc`.
 ///
-/// Atom i's sums stay in registers over its neighbours (i is never its own neighbour, so each
-/// memory cell still receives the same additions in the same order as upstream's loop).
+/// Vectorised ([`simd`]): [`LANES`] neighbours of atom i at a time, the cutoff a mask, Π_ij with
+/// one division (α h (c_i + c_j) Δx·Δv / ((r² + 0.01 h²)(ρ_i + ρ_j))), atom i's sums in lanes
+/// added in a fixed order at its end, and the j atoms' shares written back lane by lane in the
+/// neighbour list's order: the same result every run for the same list.
 #[allow(clippy::too_many_arguments)]
 pub fn monaghan<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool>(
     tab: &TypePairs,
@@ -256,69 +405,141 @@ pub fn monaghan<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: 
     newton: bool,
     tally: &mut T,
 ) {
-    let nlocal = p.nlocal;
-    // every per-atom array cut to the atoms' count, so that one test of j per neighbour lets
-    // the compiler drop the bounds checks of the arrays it indexes
-    let nall = p.x.len();
-    let (x, v, rho, typ, state) = (p.x, &p.v[..nall], &p.rho[..nall], &p.typ[..nall], &state[..nall]);
-    let (f, drho, desph) = (&mut out.f[..nall], &mut out.drho[..nall], &mut out.desph[..nall]);
-    let visc = &visc.fit(nall);
-    for ii in 0..list.len() {
-        let i = list.atom(ii);
-        let xi = x[i];
-        let vi = v[i];
-        let rhoi = rho[i];
-        let itype = typ[i] as usize;
-        let imass = p.mass[itype];
-        let row = tab.row(itype);
-        let [fi, ci] = state[i];
-        let ai = visc.atom(i);
-        let (mut fsum, mut drho_i, mut de_i) = (f[i], drho[i], desph[i]);
-        for (j, del, rsq, pc) in within_cutoff(xi, row, x, typ, list.neighbors(i)) {
-            let wfd = kernel_fd::<K>(pc, rsq);
-            let [mut fj, cj] = state[j];
-            let mut fi = fi;
-            if LJ_LRC {
-                fi += pc.lrc;
-                fj += pc.lrc;
-            }
-            let dvdr = dot(del, sub(vi, v[j]));
-            // evaluated for every pair and kept (times 1.0) for approaching ones: a branch here
-            // is mispredicted about every other pair. Times 0.0 it is a zero (-0.0 where the
-            // term is negative), which leaves fi + fj as it is, the sign of an exact zero aside.
-            let fpair = if V::NONE {
-                -pc.mimj * (fi + fj) * wfd
-            } else {
-                let mu = pc.h * dvdr / (rsq + pc.eps_h2);
-                let fvisc = -visc.alpha(pc, ai, j) * (ci + cj) * mu / (rhoi + rho[j]) * (dvdr < 0.0) as u8 as f64;
-                -pc.mimj * (fi + fj + fvisc) * wfd
-            };
-            let de = -0.5 * fpair * dvdr;
+    monaghan_on::<K, T, L, V, LJ_LRC>(simd::best(), tab, visc, state, p, out, list, newton, tally)
+}
 
-            fsum[0] += del[0] * fpair;
-            fsum[1] += del[1] * fpair;
-            fsum[2] += del[2] * fpair;
-            drho_i += pc.jmass * dvdr * wfd;
-            de_i += de;
-            if newton || j < nlocal {
-                let fj = &mut f[j];
-                fj[0] -= del[0] * fpair;
-                fj[1] -= del[1] * fpair;
-                fj[2] -= del[2] * fpair;
-                desph[j] += de;
-                drho[j] += imass * dvdr * wfd;
+/// [`monaghan`] with the instruction set `isa` (tests run every one the CPU has).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn monaghan_on<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool>(
+    isa: Isa,
+    tab: &TypePairs,
+    visc: &V,
+    state: &[[f64; 2]],
+    p: &Particles,
+    out: &mut Rates,
+    list: &L,
+    newton: bool,
+    tally: &mut T,
+) {
+    let job = Monaghan::<K, T, L, V, LJ_LRC> { tab, visc, state, p, out, list, newton, tally, kernel: PhantomData };
+    simd::run_on(isa, job)
+}
+
+struct Monaghan<'a, 'b, K, T, L, V, const LJ_LRC: bool> {
+    tab: &'a TypePairs,
+    visc: &'a V,
+    state: &'a [[f64; 2]],
+    p: &'a Particles<'a>,
+    out: &'a mut Rates<'b>,
+    list: &'a L,
+    newton: bool,
+    tally: &'a mut T,
+    kernel: PhantomData<K>,
+}
+
+impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool> Job for Monaghan<'_, '_, K, T, L, V, LJ_LRC> {
+    #[inline(always)]
+    fn run(self) {
+        let Monaghan { tab, visc, state, p, out, list, newton, tally, .. } = self;
+        let nlocal = p.nlocal;
+        // every per-atom array cut to the atoms' count, so that one test of j per lane lets the
+        // compiler drop the bounds checks of the arrays it indexes
+        let nall = p.x.len();
+        let (x, v, rho, typ, state) = (p.x, &p.v[..nall], &p.rho[..nall], &p.typ[..nall], &state[..nall]);
+        let (f, drho, desph) = (&mut out.f[..nall], &mut out.drho[..nall], &mut out.desph[..nall]);
+        let visc = &visc.fit(nall);
+        for ii in 0..list.len() {
+            let i = list.atom(ii);
+            let (xi, vi, rhoi) = (x[i], v[i], rho[i]);
+            let itype = typ[i] as usize;
+            let imass = p.mass[itype];
+            let row = tab.row(itype);
+            let [fi, ci] = state[i];
+            let ai = visc.atom(i);
+            let neigh = list.neighbors(i);
+            let (mut sx, mut sy, mut sz, mut sdrho, mut sde) =
+                ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+            for k in (0..neigh.len()).step_by(LANES) {
+                let (js, valid) = simd::chunk(neigh, k, nall);
+                let (del, rsq, t) = gather_del(xi, x, typ, &js, &valid);
+                let pc = PairLanes::of(row, &t);
+                let alpha = if V::NONE { [0.0; LANES] } else { visc.alpha_lanes(&pc, ai, &js) };
+                // gather j's data, lane by lane
+                let mut g = [[0.0; LANES]; 6];
+                let mut owner = [false; LANES];
+                for l in 0..LANES {
+                    let j = js[l];
+                    let vj = v[j];
+                    let [pj, cj] = state[j];
+                    g[0][l] = vi[0] - vj[0];
+                    g[1][l] = vi[1] - vj[1];
+                    g[2][l] = vi[2] - vj[2];
+                    g[3][l] = pj;
+                    g[4][l] = cj;
+                    g[5][l] = rho[j];
+                    owner[l] = newton | (j < nlocal);
+                }
+                let [dvx, dvy, dvz, pj, cj, rhoj] = g;
+
+                let PairLanes { cutsq, h, ih, ihsq, eps_h2, mimj, jmass, lrc, .. } = pc;
+                // arithmetic, every lane at once
+                let wfd = kernel_lanes::<K>(&h, &rsq, &ih, &ihsq);
+                let (mut fx, mut fy, mut fz, mut de, mut wi, mut wj, mut fpair) =
+                    ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+                for l in 0..LANES {
+                    let dvdr = del[0][l] * dvx[l] + del[1][l] * dvy[l] + del[2][l] * dvz[l];
+                    let psum = if LJ_LRC { (fi + lrc[l]) + (pj[l] + lrc[l]) } else { fi + pj[l] };
+                    let fp = if V::NONE {
+                        -mimj[l] * psum * wfd[l]
+                    } else {
+                        // evaluated for every lane and kept for approaching pairs (a select)
+                        let pi = -(alpha[l] * h[l] * (ci + cj[l]) * dvdr) / ((rsq[l] + eps_h2[l]) * (rhoi + rhoj[l]));
+                        let pi = if dvdr < 0.0 { pi } else { 0.0 };
+                        -mimj[l] * (psum + pi) * wfd[l]
+                    };
+                    let keep = inside(rsq[l], cutsq[l]);
+                    let wdv = dvdr * wfd[l];
+                    fpair[l] = fp;
+                    fx[l] = if keep { del[0][l] * fp } else { 0.0 };
+                    fy[l] = if keep { del[1][l] * fp } else { 0.0 };
+                    fz[l] = if keep { del[2][l] * fp } else { 0.0 };
+                    de[l] = if keep { -0.5 * fp * dvdr } else { 0.0 };
+                    wi[l] = if keep { jmass[l] * wdv } else { 0.0 };
+                    wj[l] = if keep { imass * wdv } else { 0.0 };
+                }
+                simd::add(&mut sx, &fx);
+                simd::add(&mut sy, &fy);
+                simd::add(&mut sz, &fz);
+                simd::add(&mut sdrho, &wi);
+                simd::add(&mut sde, &de);
+                // j's shares, lane by lane in list order; +0.0 (an exact no-op) where the lane
+                // is off or j is a ghost another rank owns
+                for l in 0..LANES {
+                    let j = js[l];
+                    let w = owner[l];
+                    let fj = &mut f[j];
+                    fj[0] -= if w { fx[l] } else { 0.0 };
+                    fj[1] -= if w { fy[l] } else { 0.0 };
+                    fj[2] -= if w { fz[l] } else { 0.0 };
+                    desph[j] += if w { de[l] } else { 0.0 };
+                    drho[j] += if w { wj[l] } else { 0.0 };
+                    if inside(rsq[l], cutsq[l]) {
+                        tally.pair(i, j, fpair[l], [del[0][l], del[1][l], del[2][l]]);
+                    }
+                }
             }
-            tally.pair(i, j, fpair, del);
+            f[i] = [f[i][0] + simd::sum(&sx), f[i][1] + simd::sum(&sy), f[i][2] + simd::sum(&sz)];
+            drho[i] += simd::sum(&sdrho);
+            desph[i] += simd::sum(&sde);
         }
-        f[i] = fsum;
-        drho[i] = drho_i;
-        desph[i] = de_i;
     }
 }
+
 /// Tait liquid with Morris' laminar viscosity (Morris, Fox & Zhu 1997) for
 /// `sph/taitwater/morris`: an extra force m_i m_j (μ_i + μ_j)/(ρ_i ρ_j) F_ij Δv (2μ with the
 /// pair's μ; the sum from `visc`), whose energy share is −½ of that scalar times |Δv|².
-/// `state[k][0] = P_k/ρ_k²`. Atom i's sums stay in registers, as in [`monaghan`].
+/// `state[k][0] = P_k/ρ_k²`. Vectorised as [`monaghan`], with 1/ρ per atom instead of a
+/// division per pair.
 #[allow(clippy::too_many_arguments)]
 pub fn morris<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
     tab: &TypePairs,
@@ -330,87 +551,214 @@ pub fn morris<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
     newton: bool,
     tally: &mut T,
 ) {
-    let nlocal = p.nlocal;
-    // every per-atom array cut to the atoms' count, so that one test of j per neighbour lets
-    // the compiler drop the bounds checks of the arrays it indexes
-    let nall = p.x.len();
-    let (x, v, rho, typ, state) = (p.x, &p.v[..nall], &p.rho[..nall], &p.typ[..nall], &state[..nall]);
-    let (f, drho, desph) = (&mut out.f[..nall], &mut out.drho[..nall], &mut out.desph[..nall]);
-    let visc = &visc.fit(nall);
-    for ii in 0..list.len() {
-        let i = list.atom(ii);
-        let xi = x[i];
-        let vi = v[i];
-        let rhoi = rho[i];
-        let itype = typ[i] as usize;
-        let imass = p.mass[itype];
-        let row = tab.row(itype);
-        let fi = state[i][0];
-        let ai = visc.atom(i);
-        let (mut fsum, mut drho_i, mut de_i) = (f[i], drho[i], desph[i]);
-        for (j, del, rsq, pc) in within_cutoff(xi, row, x, typ, list.neighbors(i)) {
-            let wfd = kernel_fd::<K>(pc, rsq);
-            let fj = state[j][0];
-            let vel = sub(vi, v[j]);
-            let dvdr = dot(del, vel);
-            let fpair = -pc.mimj * (fi + fj) * wfd;
-            // the pair's force and energy rate; without viscosity the viscous parts are zeros
-            let (fij, de) = if V::NONE {
-                ([del[0] * fpair, del[1] * fpair, del[2] * fpair], -0.5 * (fpair * dvdr))
-            } else {
-                let mut fvisc = visc.mu_sum(pc, ai, j) / (rhoi * rho[j]);
-                fvisc *= pc.mimj * wfd;
-                let fij = [del[0] * fpair + vel[0] * fvisc, del[1] * fpair + vel[1] * fvisc, del[2] * fpair + vel[2] * fvisc];
-                (fij, -0.5 * (fpair * dvdr + fvisc * dot(vel, vel)))
-            };
+    morris_on::<K, T, L, V>(simd::best(), tab, visc, state, p, out, list, newton, tally)
+}
 
-            fsum[0] += fij[0];
-            fsum[1] += fij[1];
-            fsum[2] += fij[2];
-            drho_i += pc.jmass * dvdr * wfd;
-            de_i += de;
-            if newton || j < nlocal {
-                let fj = &mut f[j];
-                fj[0] -= fij[0];
-                fj[1] -= fij[1];
-                fj[2] -= fij[2];
-                desph[j] += de;
-                drho[j] += imass * dvdr * wfd;
+/// [`morris`] with the instruction set `isa`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn morris_on<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
+    isa: Isa,
+    tab: &TypePairs,
+    visc: &V,
+    state: &[[f64; 2]],
+    p: &Particles,
+    out: &mut Rates,
+    list: &L,
+    newton: bool,
+    tally: &mut T,
+) {
+    let inv_rho = if V::NONE { Vec::new() } else { inverses(&p.rho[..p.x.len()]) };
+    let job = Morris::<K, T, L, V> { tab, visc, state, p, inv_rho: &inv_rho, out, list, newton, tally, kernel: PhantomData };
+    simd::run_on(isa, job)
+}
+
+/// 1/v of every entry.
+fn inverses(v: &[f64]) -> Vec<f64> {
+    v.iter().map(|&r| 1.0 / r).collect()
+}
+
+struct Morris<'a, 'b, K, T, L, V> {
+    tab: &'a TypePairs,
+    visc: &'a V,
+    state: &'a [[f64; 2]],
+    p: &'a Particles<'a>,
+    /// 1/ρ per atom (empty without viscosity)
+    inv_rho: &'a [f64],
+    out: &'a mut Rates<'b>,
+    list: &'a L,
+    newton: bool,
+    tally: &'a mut T,
+    kernel: PhantomData<K>,
+}
+
+impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous> Job for Morris<'_, '_, K, T, L, V> {
+    #[inline(always)]
+    fn run(self) {
+        let Morris { tab, visc, state, p, inv_rho, out, list, newton, tally, .. } = self;
+        let nlocal = p.nlocal;
+        let nall = p.x.len();
+        let (x, v, typ, state) = (p.x, &p.v[..nall], &p.typ[..nall], &state[..nall]);
+        let inv_rho = if V::NONE { inv_rho } else { &inv_rho[..nall] };
+        let (f, drho, desph) = (&mut out.f[..nall], &mut out.drho[..nall], &mut out.desph[..nall]);
+        let visc = &visc.fit(nall);
+        for ii in 0..list.len() {
+            let i = list.atom(ii);
+            let (xi, vi) = (x[i], v[i]);
+            let itype = typ[i] as usize;
+            let imass = p.mass[itype];
+            let row = tab.row(itype);
+            let fi = state[i][0];
+            let ai = visc.atom(i);
+            let inv_rhoi = if V::NONE { 0.0 } else { inv_rho[i] };
+            let neigh = list.neighbors(i);
+            let (mut sx, mut sy, mut sz, mut sdrho, mut sde) =
+                ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+            for k in (0..neigh.len()).step_by(LANES) {
+                let (js, valid) = simd::chunk(neigh, k, nall);
+                let (del, rsq, t) = gather_del(xi, x, typ, &js, &valid);
+                let pc = PairLanes::of(row, &t);
+                let musum = if V::NONE { [0.0; LANES] } else { visc.mu_sum_lanes(&pc, ai, &js) };
+                let mut g = [[0.0; LANES]; 5];
+                let mut owner = [false; LANES];
+                for l in 0..LANES {
+                    let j = js[l];
+                    let vj = v[j];
+                    g[0][l] = vi[0] - vj[0];
+                    g[1][l] = vi[1] - vj[1];
+                    g[2][l] = vi[2] - vj[2];
+                    g[3][l] = state[j][0];
+                    g[4][l] = if V::NONE { 0.0 } else { inv_rho[j] };
+                    owner[l] = newton | (j < nlocal);
+                }
+                let [dvx, dvy, dvz, pj, inv_rhoj] = g;
+                let PairLanes { cutsq, h, ih, ihsq, mimj, jmass, .. } = pc;
+                let wfd = kernel_lanes::<K>(&h, &rsq, &ih, &ihsq);
+                let (mut fx, mut fy, mut fz, mut de, mut wi, mut wj) =
+                    ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+                for l in 0..LANES {
+                    let dvdr = del[0][l] * dvx[l] + del[1][l] * dvy[l] + del[2][l] * dvz[l];
+                    let fpair = -mimj[l] * (fi + pj[l]) * wfd[l];
+                    let keep = inside(rsq[l], cutsq[l]);
+                    let (gx, gy, gz, e) = if V::NONE {
+                        (del[0][l] * fpair, del[1][l] * fpair, del[2][l] * fpair, -0.5 * (fpair * dvdr))
+                    } else {
+                        // (μ_i + μ_j)/(ρ_i ρ_j) m_i m_j F_ij
+                        let fvisc = musum[l] * (inv_rhoi * inv_rhoj[l]) * (mimj[l] * wfd[l]);
+                        let vsq = dvx[l] * dvx[l] + dvy[l] * dvy[l] + dvz[l] * dvz[l];
+                        (
+                            del[0][l] * fpair + dvx[l] * fvisc,
+                            del[1][l] * fpair + dvy[l] * fvisc,
+                            del[2][l] * fpair + dvz[l] * fvisc,
+                            -0.5 * (fpair * dvdr + fvisc * vsq),
+                        )
+                    };
+                    let wdv = dvdr * wfd[l];
+                    fx[l] = if keep { gx } else { 0.0 };
+                    fy[l] = if keep { gy } else { 0.0 };
+                    fz[l] = if keep { gz } else { 0.0 };
+                    de[l] = if keep { e } else { 0.0 };
+                    wi[l] = if keep { jmass[l] * wdv } else { 0.0 };
+                    wj[l] = if keep { imass * wdv } else { 0.0 };
+                }
+                simd::add(&mut sx, &fx);
+                simd::add(&mut sy, &fy);
+                simd::add(&mut sz, &fz);
+                simd::add(&mut sdrho, &wi);
+                simd::add(&mut sde, &de);
+                for l in 0..LANES {
+                    let j = js[l];
+                    let w = owner[l];
+                    let fj = &mut f[j];
+                    fj[0] -= if w { fx[l] } else { 0.0 };
+                    fj[1] -= if w { fy[l] } else { 0.0 };
+                    fj[2] -= if w { fz[l] } else { 0.0 };
+                    desph[j] += if w { de[l] } else { 0.0 };
+                    drho[j] += if w { wj[l] } else { 0.0 };
+                    // the viscous force is not along Δx: the virial takes the whole force, so
+                    // that it is the f·r sum LAMMPS takes with newton on
+                    if inside(rsq[l], cutsq[l]) {
+                        tally.pair_xyz(i, j, [fx[l], fy[l], fz[l]], [del[0][l], del[1][l], del[2][l]]);
+                    }
+                }
             }
-            // the viscous force is not along Δx: the virial takes the whole force, so that it
-            // is the f·r sum LAMMPS takes with newton on (upstream tallies the central part)
-            tally.pair_xyz(i, j, fij, del);
+            f[i] = [f[i][0] + simd::sum(&sx), f[i][1] + simd::sum(&sy), f[i][2] + simd::sum(&sz)];
+            drho[i] += simd::sum(&sdrho);
+            desph[i] += simd::sum(&sde);
         }
-        f[i] = fsum;
-        drho[i] = drho_i;
-        desph[i] = de_i;
     }
 }
 
 /// Heat conduction between SPH particles (Cleary & Monaghan 1999) for `sph/heatconduction`:
-/// dE_i/dt += 2 m_i m_j/(m_i + m_j) (ρ_i + ρ_j)/(ρ_i ρ_j) D (E_i − E_j) F_ij, the opposite for j.
+/// dE_i/dt += 2 m_i m_j/(m_i + m_j) (ρ_i + ρ_j)/(ρ_i ρ_j) D (E_i − E_j) F_ij, the opposite for j,
+/// with (ρ_i + ρ_j)/(ρ_i ρ_j) = 1/ρ_i + 1/ρ_j from 1/ρ per atom. Vectorised as [`monaghan`].
 pub fn heat_conduction<K: Kernel, L: NeighborList>(tab: &TypePairs, p: &Particles, desph: &mut [f64], list: &L, newton: bool) {
-    let nlocal = p.nlocal;
-    let nall = p.x.len();
-    let (x, rho, esph, typ) = (p.x, &p.rho[..nall], &p.esph[..nall], &p.typ[..nall]);
-    let desph = &mut desph[..nall];
-    for ii in 0..list.len() {
-        let i = list.atom(ii);
-        let xi = x[i];
-        let (rhoi, ei) = (rho[i], esph[i]);
-        let row = tab.row(typ[i] as usize);
-        let mut de_i = desph[i];
-        for (j, _, rsq, pc) in within_cutoff(xi, row, x, typ, list.neighbors(i)) {
-            let wfd = kernel_fd::<K>(pc, rsq);
-            let mut de = pc.mred2;
-            de *= (rhoi + rho[j]) / (rhoi * rho[j]);
-            de *= pc.param * (ei - esph[j]) * wfd;
-            de_i += de;
-            if newton || j < nlocal {
-                desph[j] -= de;
+    heat_conduction_on::<K, L>(simd::best(), tab, p, desph, list, newton)
+}
+
+/// [`heat_conduction`] with the instruction set `isa`.
+pub(crate) fn heat_conduction_on<K: Kernel, L: NeighborList>(
+    isa: Isa,
+    tab: &TypePairs,
+    p: &Particles,
+    desph: &mut [f64],
+    list: &L,
+    newton: bool,
+) {
+    let inv_rho = inverses(&p.rho[..p.x.len()]);
+    simd::run_on(isa, Heat::<K, L> { tab, p, inv_rho: &inv_rho, desph, list, newton, kernel: PhantomData })
+}
+
+struct Heat<'a, K, L> {
+    tab: &'a TypePairs,
+    p: &'a Particles<'a>,
+    inv_rho: &'a [f64],
+    desph: &'a mut [f64],
+    list: &'a L,
+    newton: bool,
+    kernel: PhantomData<K>,
+}
+
+impl<K: Kernel, L: NeighborList> Job for Heat<'_, K, L> {
+    #[inline(always)]
+    fn run(self) {
+        let Heat { tab, p, inv_rho, desph, list, newton, .. } = self;
+        let nlocal = p.nlocal;
+        let nall = p.x.len();
+        let (x, inv_rho, esph, typ) = (p.x, &inv_rho[..nall], &p.esph[..nall], &p.typ[..nall]);
+        let desph = &mut desph[..nall];
+        for ii in 0..list.len() {
+            let i = list.atom(ii);
+            let xi = x[i];
+            let (inv_rhoi, ei) = (inv_rho[i], esph[i]);
+            let row = tab.row(typ[i] as usize);
+            let neigh = list.neighbors(i);
+            let mut sde = [0.0; LANES];
+            for k in (0..neigh.len()).step_by(LANES) {
+                let (js, valid) = simd::chunk(neigh, k, nall);
+                let (_, rsq, t) = gather_del(xi, x, typ, &js, &valid);
+                let PairLanes { cutsq, h, ih, ihsq, mred2, param, .. } = PairLanes::of(row, &t);
+                let (mut inv_rhoj, mut ej) = ([0.0; LANES], [0.0; LANES]);
+                let mut owner = [false; LANES];
+                for l in 0..LANES {
+                    let j = js[l];
+                    inv_rhoj[l] = inv_rho[j];
+                    ej[l] = esph[j];
+                    owner[l] = newton | (j < nlocal);
+                }
+                let wfd = kernel_lanes::<K>(&h, &rsq, &ih, &ihsq);
+                let mut de = [0.0; LANES];
+                for l in 0..LANES {
+                    // 2 m_i m_j/(m_i + m_j) (1/ρ_i + 1/ρ_j) D (E_i − E_j) F_ij
+                    let q = mred2[l] * (inv_rhoi + inv_rhoj[l]) * (param[l] * (ei - ej[l]) * wfd[l]);
+                    de[l] = if inside(rsq[l], cutsq[l]) { q } else { 0.0 };
+                }
+                simd::add(&mut sde, &de);
+                for l in 0..LANES {
+                    desph[js[l]] -= if owner[l] { de[l] } else { 0.0 };
+                }
             }
+            desph[i] += simd::sum(&sde);
         }
-        desph[i] = de_i;
     }
 }
 
@@ -418,7 +766,8 @@ pub fn heat_conduction<K: Kernel, L: NeighborList>(tab: &TypePairs, p: &Particle
 /// kernel (`WENDLAND`: the Wendland C2 kernel) and the self-contribution's h that of the i–i
 /// pair. Over a half neighbour list, each pair's W is computed once and added to both atoms:
 /// upstream sums over a full list, which costs the kernel twice per pair and LAMMPS a full list
-/// build; the sum here is the same up to the order of the additions (last bits).
+/// build; the sum here is the same up to the order of the additions (last bits). Vectorised
+/// as [`monaghan`].
 ///
 /// The ghost entries `rho[nlocal..]` receive the contributions of pairs with a ghost; with
 /// `newton` they start from zero and the caller adds them to their owners (reverse
@@ -426,7 +775,24 @@ pub fn heat_conduction<K: Kernel, L: NeighborList>(tab: &TypePairs, p: &Particle
 /// that follows (the pair is in both ranks' lists). Atoms whose mask has a bit of
 /// `keep = (mask, bits)` keep their density and receive nothing (ghost copies included, so
 /// the reverse communication brings them +0.0); their neighbours still count them.
+#[allow(clippy::too_many_arguments)]
 pub fn rho_sum<D: Dim, L: NeighborList, const WENDLAND: bool>(
+    tab: &TypePairs,
+    x: &[[f64; 3]],
+    typ: &[i32],
+    rho: &mut [f64],
+    list: &L,
+    nlocal: usize,
+    newton: bool,
+    keep: Option<(&[i32], i32)>,
+) {
+    rho_sum_on::<D, L, WENDLAND>(simd::best(), tab, x, typ, rho, list, nlocal, newton, keep)
+}
+
+/// [`rho_sum`] with the instruction set `isa`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn rho_sum_on<D: Dim, L: NeighborList, const WENDLAND: bool>(
+    isa: Isa,
     tab: &TypePairs,
     x: &[[f64; 3]],
     typ: &[i32],
@@ -441,54 +807,82 @@ pub fn rho_sum<D: Dim, L: NeighborList, const WENDLAND: bool>(
         rho[first..].fill(0.0);
     }
     match keep {
-        None => rho_sum_pairs::<D, L, WENDLAND, false>(tab, x, typ, rho, list, &[], 0),
-        Some((mask, bits)) => rho_sum_pairs::<D, L, WENDLAND, true>(tab, x, typ, rho, list, mask, bits),
+        None => {
+            simd::run_on(isa, RhoSum::<D, L, WENDLAND, false> { tab, x, typ, rho, list, mask: &[], bits: 0, dim: PhantomData })
+        }
+        Some((mask, bits)) => {
+            simd::run_on(isa, RhoSum::<D, L, WENDLAND, true> { tab, x, typ, rho, list, mask, bits, dim: PhantomData })
+        }
     }
 }
 
-#[inline(always)]
-fn rho_sum_pairs<D: Dim, L: NeighborList, const WENDLAND: bool, const KEEP: bool>(
-    tab: &TypePairs,
-    x: &[[f64; 3]],
-    typ: &[i32],
-    rho: &mut [f64],
-    list: &L,
-    mask: &[i32],
+struct RhoSum<'a, D, L, const WENDLAND: bool, const KEEP: bool> {
+    tab: &'a TypePairs,
+    x: &'a [[f64; 3]],
+    typ: &'a [i32],
+    rho: &'a mut [f64],
+    list: &'a L,
+    mask: &'a [i32],
     bits: i32,
-) {
-    let nall = rho.len();
-    let (x, typ) = (&x[..nall], &typ[..nall]);
-    let mask = if KEEP { &mask[..nall] } else { mask };
-    let kept = |i: usize| KEEP && mask[i] & bits != 0;
-    for ii in 0..list.len() {
-        let i = list.atom(ii);
-        if kept(i) {
-            continue;
-        }
-        let itype = typ[i] as usize;
-        let pc = &tab.row(itype)[itype];
-        rho[i] = pc.jmass * if WENDLAND { wendland_w0::<D>(pc.h) } else { D::quartic_w0(pc.h) };
-    }
-    for ii in 0..list.len() {
-        let i = list.atom(ii);
-        let xi = x[i];
-        let itype = typ[i] as usize;
-        let row = tab.row(itype);
-        let mi = row[itype].jmass;
-        let mut rho_i = 0.0;
-        for &jraw in list.neighbors(i) {
-            let (j, _, rsq, pc) = neighbour(xi, row, x, typ, jraw);
-            // no branch on the cutoff (mispredicted on the neighbour skin): beyond it both
-            // atoms receive +0.0
-            let w = if WENDLAND { wendland_w_sq::<D>(rsq, pc.ih, pc.ihsq) } else { D::quartic_w(rsq, pc.ih, pc.ihsq) };
-            let w = keep_if(rsq < pc.cutsq, w);
-            rho_i += pc.jmass * w;
-            if !kept(j) {
-                rho[j] += mi * w;
+    dim: PhantomData<D>,
+}
+
+impl<D: Dim, L: NeighborList, const WENDLAND: bool, const KEEP: bool> Job for RhoSum<'_, D, L, WENDLAND, KEEP> {
+    #[inline(always)]
+    fn run(self) {
+        let RhoSum { tab, x, typ, rho, list, mask, bits, .. } = self;
+        let nall = rho.len();
+        let (x, typ) = (&x[..nall], &typ[..nall]);
+        let mask = if KEEP { &mask[..nall] } else { mask };
+        let kept = |i: usize| KEEP && mask[i] & bits != 0;
+        for ii in 0..list.len() {
+            let i = list.atom(ii);
+            if kept(i) {
+                continue;
             }
+            let itype = typ[i] as usize;
+            let pc = &tab.row(itype)[itype];
+            rho[i] = pc.jmass * if WENDLAND { wendland_w0::<D>(pc.h) } else { D::quartic_w0(pc.h) };
         }
-        if !kept(i) {
-            rho[i] += rho_i;
+        for ii in 0..list.len() {
+            let i = list.atom(ii);
+            let xi = x[i];
+            let itype = typ[i] as usize;
+            let row = tab.row(itype);
+            let mi = row[itype].jmass;
+            let neigh = list.neighbors(i);
+            let mut srho = [0.0; LANES];
+            for k in (0..neigh.len()).step_by(LANES) {
+                let (js, valid) = simd::chunk(neigh, k, nall);
+                let (_, rsq, t) = gather_del(xi, x, typ, &js, &valid);
+                let PairLanes { cutsq, ih, ihsq, jmass, .. } = PairLanes::of(row, &t);
+                let mut receives = [false; LANES];
+                for l in 0..LANES {
+                    receives[l] = !kept(js[l]);
+                }
+                // beyond the cutoff (NaN too) both atoms receive +0.0
+                let (mut wi, mut wj) = ([0.0; LANES], [0.0; LANES]);
+                for l in 0..LANES {
+                    let w =
+                        if WENDLAND { wendland_w_sq::<D>(rsq[l], ih[l], ihsq[l]) } else { D::quartic_w(rsq[l], ih[l], ihsq[l]) };
+                    let w = if rsq[l] < cutsq[l] { w } else { 0.0 };
+                    wi[l] = jmass[l] * w;
+                    wj[l] = mi * w;
+                }
+                simd::add(&mut srho, &wi);
+                for l in 0..LANES {
+                    rho[js[l]] += if receives[l] { wj[l] } else { 0.0 };
+                }
+            }
+            if !kept(i) {
+                rho[i] += simd::sum(&srho);
+            }
         }
     }
 }
+
+#[cfg(test)]
+mod reference;
+
+#[cfg(test)]
+mod tests;

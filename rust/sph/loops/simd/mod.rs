@@ -1,0 +1,128 @@
+//! Vector instruction sets for the SPH pair loops, chosen once per process at run time.
+//!
+//! The loops of [`super::loops`] take [`LANES`] neighbours of an atom at a time, as arrays of
+//! that many `f64` (one per neighbour), and are written as plain safe Rust over those arrays.
+//! Each loop is a [`Job`] and is compiled twice: for AVX2 + FMA (4 doubles per instruction;
+//! [`arch`] holds the one `unsafe` call this needs) and for the baseline x86-64 (SSE2, 2
+//! doubles), which is also what every other architecture gets. Which one runs is decided once,
+//! from what the CPU reports; the user configures nothing. Both compile the same Rust
+//! operations in the same order (no fused multiply-adds: Rust never contracts), so they give
+//! the same bits, and so does every machine.
+//!
+//! `DMP_SIMD=portable` in the environment forces the baseline loops (for measurements; an
+//! unknown value, or `avx2` on a CPU without it, leaves the choice automatic).
+
+mod arch;
+
+use std::sync::OnceLock;
+
+/// Neighbours per step of the vectorised loops: two AVX2 vectors of doubles (measured faster
+/// than one on this project's machine, see doc/performance.md).
+pub const LANES: usize = 8;
+
+/// One value per lane.
+pub type Lanes = [f64; LANES];
+
+/// An instruction set the loops are compiled for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Isa {
+    /// AVX2 with FMA (x86-64 since Haswell and Zen)
+    Avx2,
+    /// the baseline of the target (SSE2 on x86-64)
+    Portable,
+}
+
+impl Isa {
+    /// Whether this CPU can run the loops compiled for `self`.
+    pub fn available(self) -> bool {
+        match self {
+            Isa::Avx2 => arch::has_avx2(),
+            Isa::Portable => true,
+        }
+    }
+
+    /// Every instruction set this CPU runs, widest first.
+    pub fn all_available() -> Vec<Isa> {
+        [Isa::Avx2, Isa::Portable].into_iter().filter(|i| i.available()).collect()
+    }
+}
+
+/// The widest instruction set of this CPU (or `DMP_SIMD`'s), detected once and cached.
+pub fn best() -> Isa {
+    static BEST: OnceLock<Isa> = OnceLock::new();
+    *BEST.get_or_init(|| {
+        let widest = Isa::all_available()[0];
+        match std::env::var("DMP_SIMD").as_deref() {
+            Ok("portable") => Isa::Portable,
+            Ok("avx2") if Isa::Avx2.available() => Isa::Avx2,
+            _ => widest,
+        }
+    })
+}
+
+/// A pair loop to compile for each instruction set. `run` must be `#[inline(always)]`, so
+/// that its body is compiled into the caller chosen by [`run_on`].
+pub trait Job {
+    fn run(self);
+}
+
+/// Run `job` with instruction set `isa`, which must be [`Isa::available`] (else it panics
+/// before running anything).
+#[inline]
+pub fn run_on<J: Job>(isa: Isa, job: J) {
+    match isa {
+        Isa::Avx2 => arch::avx2(job),
+        Isa::Portable => job.run(),
+    }
+}
+
+/// The chunk of `neigh` that starts at `k`: each lane's neighbour index (its special-bond bits
+/// cleared) and whether the lane holds one. Lanes past the end repeat the chunk's first
+/// neighbour (so that every load stays valid) and are dropped by the caller.
+#[inline(always)]
+pub fn chunk(neigh: &[i32], k: usize, nall: usize) -> ([usize; LANES], [bool; LANES]) {
+    let m = neigh.len() - k;
+    let mut js = [0usize; LANES];
+    let mut valid = [false; LANES];
+    for l in 0..LANES {
+        let jraw = neigh[k + if l < m { l } else { 0 }];
+        let j = (jraw & super::NEIGHMASK) as usize;
+        assert!(j < nall, "neighbour index {j} beyond the {nall} atoms");
+        js[l] = j;
+        valid[l] = l < m;
+    }
+    (js, valid)
+}
+
+/// `acc += x`, lane by lane.
+#[inline(always)]
+pub fn add(acc: &mut Lanes, x: &Lanes) {
+    for l in 0..LANES {
+        acc[l] += x[l];
+    }
+}
+
+/// The sum of the lanes, in a fixed order (pairwise), so that it is the same every run.
+#[inline(always)]
+pub fn sum(x: &Lanes) -> f64 {
+    let mut h = *x;
+    let mut w = LANES;
+    while w > 1 {
+        w /= 2;
+        for l in 0..w {
+            h[l] += h[l + w];
+        }
+    }
+    h[0]
+}
+
+/// Whether every lane's atom type is the first lane's (then the type-pair constants are one
+/// value for the whole chunk).
+#[inline(always)]
+pub fn one_type(t: &[usize; LANES]) -> bool {
+    let mut same = true;
+    for l in 1..LANES {
+        same &= t[l] == t[0];
+    }
+    same
+}

@@ -1,0 +1,435 @@
+//! The vectorised loops against the scalar reference ([`super::reference`]), on every
+//! instruction set this CPU runs: random clouds of three atom types with owned and ghost atoms,
+//! neighbours beyond the cutoff and with special-bond bits, a type pair that does not interact,
+//! 2D and 3D, newton on and off, both kernels, every viscous variant, the LJ correction and the
+//! virial tallies.
+//!
+//! Tolerance: every entry within 1e-13 of the largest magnitude of its field (the vector loops
+//! sum atom i's pairs in lanes and divide once in Monaghan's viscous term, so the last bits
+//! differ; the A/B suite allows 1e-12 against upstream). Between instruction sets, and between
+//! two runs, the results must be identical to the bit.
+
+use super::simd::Isa;
+use super::*;
+use crate::sph::kernel::{Lucy, Wendland, D2, D3};
+use crate::sph::tally::{NoTally, VirialTally};
+use crate::sph::OwnedList;
+use crate::testing::Lcg;
+
+const NTYPES: usize = 3;
+
+struct Cloud {
+    n: usize,
+    nlocal: usize,
+    x: Vec<[f64; 3]>,
+    v: Vec<[f64; 3]>,
+    rho: Vec<f64>,
+    esph: Vec<f64>,
+    cv: Vec<f64>,
+    typ: Vec<i32>,
+    tag: Vec<i32>,
+    mass: Vec<f64>,
+    state: Vec<[f64; 2]>,
+    visc_atom: Vec<f64>,
+    mask: Vec<i32>,
+    list: OwnedList,
+    tab: TypePairs,
+}
+
+impl Cloud {
+    /// `n` atoms, the first 3/4 owned, in a box whose size gives ~30 neighbours per atom within
+    /// the largest cutoff; the list holds every pair within 1.3 cutoffs.
+    fn random(n: usize, three_d: bool, seed: u64, every_law: bool) -> Cloud {
+        let mut r = Lcg(seed);
+        let n1 = NTYPES + 1;
+        let cmax: f64 = 0.5;
+        let side =
+            if three_d { (n as f64 * 4.19 * cmax.powi(3) / 30.0).cbrt() } else { (n as f64 * 3.14 * cmax * cmax / 15.0).sqrt() };
+        let x: Vec<[f64; 3]> = (0..n)
+            .map(|_| {
+                let p = r.vec3(side);
+                [p[0], p[1], if three_d { p[2] } else { 0.0 }]
+            })
+            .collect();
+        let v: Vec<[f64; 3]> = (0..n)
+            .map(|_| {
+                let p = r.vec3(2.0);
+                [p[0], p[1], if three_d { p[2] } else { 0.0 }]
+            })
+            .collect();
+        let rho: Vec<f64> = (0..n).map(|_| 0.8 + 0.4 * r.next()).collect();
+        let esph: Vec<f64> = (0..n).map(|_| 0.5 + r.next()).collect();
+        let cv = vec![1.0; n];
+        let typ: Vec<i32> = (0..n).map(|_| 1 + (r.next() * NTYPES as f64) as i32).collect();
+        let tag: Vec<i32> = (1..=n as i32).collect();
+        let mass = vec![0.0, 1.0, 0.7, 1.3];
+        // P/ρ² of either sign, c > 0
+        let state: Vec<[f64; 2]> = (0..n).map(|_| [r.next() - 0.3, 1.0 + 9.0 * r.next()]).collect();
+        let visc_atom: Vec<f64> = (0..n).map(|_| 0.01 + 0.1 * r.next()).collect();
+        let mask: Vec<i32> = (0..n).map(|_| if r.next() < 0.2 { 3 } else { 1 }).collect();
+        let (mut cut, mut cutsq, mut param, mut law) =
+            (vec![0.0; n1 * n1], vec![0.0; n1 * n1], vec![0.0; n1 * n1], vec![false; n1 * n1]);
+        for it in 1..n1 {
+            for jt in it..n1 {
+                let h = 0.35 + 0.15 * r.next();
+                let (a, b) = (it * n1 + jt, jt * n1 + it);
+                cut[a] = h;
+                cut[b] = h;
+                // types 1 and 3 do not interact
+                let c2 = if (it, jt) == (1, 3) { 0.0 } else { h * h };
+                cutsq[a] = c2;
+                cutsq[b] = c2;
+                let p = 0.05 + r.next();
+                param[a] = p;
+                param[b] = p;
+                let l = every_law || (it + jt) % 2 == 0;
+                law[a] = l;
+                law[b] = l;
+            }
+        }
+        let tab = TypePairs::new(n1, &cutsq, &cut, &param, &mass, &law, true);
+        let nlocal = 3 * n / 4;
+        let skin = 1.3 * cmax;
+        let mut neigh = vec![Vec::new(); n];
+        for i in 0..nlocal {
+            for j in i + 1..n {
+                let d = crate::vec3::sub(x[i], x[j]);
+                if crate::vec3::dot(d, d) < skin * skin {
+                    // a special-bond bit on some entries (the loops must clear it)
+                    let bits = if (i + j) % 7 == 0 { 1 << 30 } else { 0 };
+                    neigh[i].push(j as i32 | bits);
+                }
+            }
+        }
+        let list = OwnedList { atoms: (0..nlocal).collect(), neigh };
+        Cloud { n, nlocal, x, v, rho, esph, cv, typ, tag, mass, state, visc_atom, mask, list, tab }
+    }
+
+    fn particles(&self) -> Particles<'_> {
+        Particles {
+            nlocal: self.nlocal,
+            x: &self.x,
+            v: &self.v,
+            rho: &self.rho,
+            esph: &self.esph,
+            cv: &self.cv,
+            typ: &self.typ,
+            tag: &self.tag,
+            mass: &self.mass,
+        }
+    }
+}
+
+/// What a loop wrote: f, drho, desph, global and per-atom virial.
+#[derive(Clone, PartialEq, Debug)]
+struct Out {
+    f: Vec<[f64; 3]>,
+    drho: Vec<f64>,
+    desph: Vec<f64>,
+    virial: [f64; 6],
+    vatom: Vec<[f64; 6]>,
+}
+
+impl Out {
+    /// Nonzero starting values, so that the loops' additions to them are checked too.
+    fn new(n: usize) -> Out {
+        let mut r = Lcg(99);
+        Out {
+            f: (0..n).map(|_| r.vec3(0.1)).collect(),
+            drho: (0..n).map(|_| r.next() - 0.5).collect(),
+            desph: (0..n).map(|_| r.next() - 0.5).collect(),
+            virial: [0.0; 6],
+            vatom: vec![[0.0; 6]; n],
+        }
+    }
+
+    /// The fields flattened, one vector per field.
+    fn fields(&self) -> Vec<(&'static str, Vec<f64>)> {
+        vec![
+            ("f", self.f.iter().flatten().copied().collect()),
+            ("drho", self.drho.clone()),
+            ("desph", self.desph.clone()),
+            ("virial", self.virial.to_vec()),
+            ("vatom", self.vatom.iter().flatten().copied().collect()),
+        ]
+    }
+}
+
+/// Every entry of `got` within `tol` of the largest magnitude of its field in `want`.
+fn assert_close(got: &Out, want: &Out, tol: f64, what: &str) {
+    for ((name, g), (_, w)) in got.fields().into_iter().zip(want.fields()) {
+        let scale = w.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (k, (a, b)) in g.iter().zip(&w).enumerate() {
+            assert!((a - b).abs() <= tol * scale, "{what}: {name}[{k}] = {a}, reference {b} (scale {scale})");
+        }
+    }
+}
+
+/// The viscous variants of the force loops.
+#[derive(Clone, Copy, Debug)]
+enum Visc {
+    Inviscid,
+    TypePair,
+    SomePairs,
+    AllPairs,
+}
+
+/// Run the force loop `morris` (else Monaghan, with the LJ correction if `lrc`) on `c`,
+/// through the reference (`isa` None) or the vectorised loop with `isa`.
+fn force(
+    c: &Cloud,
+    isa: Option<Isa>,
+    morris: bool,
+    lrc: bool,
+    visc: Visc,
+    kernel: (bool, bool),
+    newton: bool,
+    virial: bool,
+) -> Out {
+    let (three_d, wendland) = kernel;
+    let mut o = Out::new(c.n);
+    let p = c.particles();
+    {
+        let mut rates = Rates { f: &mut o.f, drho: &mut o.drho, desph: &mut o.desph };
+        let mut vt = VirialTally { nlocal: c.nlocal, newton, global: Some(&mut o.virial), per_atom: Some(&mut o.vatom) };
+        let some = SomePairsAtomViscosity { a: &c.visc_atom };
+        let all = AllPairsAtomViscosity { a: &c.visc_atom };
+        macro_rules! go {
+            ($k:ty, $t:expr, $v:expr) => {
+                match (isa, morris, lrc) {
+                    (None, true, _) => {
+                        reference::morris::<$k, _, _, _>(&c.tab, $v, &c.state, &p, &mut rates, &c.list, newton, $t)
+                    }
+                    (None, false, true) => {
+                        reference::monaghan::<$k, _, _, _, true>(&c.tab, $v, &c.state, &p, &mut rates, &c.list, newton, $t)
+                    }
+                    (None, false, false) => {
+                        reference::monaghan::<$k, _, _, _, false>(&c.tab, $v, &c.state, &p, &mut rates, &c.list, newton, $t)
+                    }
+                    (Some(isa), true, _) => {
+                        morris_on::<$k, _, _, _>(isa, &c.tab, $v, &c.state, &p, &mut rates, &c.list, newton, $t)
+                    }
+                    (Some(isa), false, true) => {
+                        monaghan_on::<$k, _, _, _, true>(isa, &c.tab, $v, &c.state, &p, &mut rates, &c.list, newton, $t)
+                    }
+                    (Some(isa), false, false) => {
+                        monaghan_on::<$k, _, _, _, false>(isa, &c.tab, $v, &c.state, &p, &mut rates, &c.list, newton, $t)
+                    }
+                }
+            };
+        }
+        macro_rules! visc {
+            ($k:ty, $t:expr) => {
+                match visc {
+                    Visc::Inviscid => go!($k, $t, &Inviscid),
+                    Visc::TypePair => go!($k, $t, &TypePairViscosity),
+                    Visc::SomePairs => go!($k, $t, &some),
+                    Visc::AllPairs => go!($k, $t, &all),
+                }
+            };
+        }
+        macro_rules! tally {
+            ($k:ty) => {
+                if virial {
+                    visc!($k, &mut vt)
+                } else {
+                    visc!($k, &mut NoTally)
+                }
+            };
+        }
+        match (three_d, wendland) {
+            (false, false) => tally!(Lucy<D2>),
+            (true, false) => tally!(Lucy<D3>),
+            (false, true) => tally!(Wendland<D2>),
+            (true, true) => tally!(Wendland<D3>),
+        }
+    }
+    o
+}
+
+const KERNELS: [(bool, bool); 4] = [(false, false), (true, false), (false, true), (true, true)];
+
+/// Every force loop, viscous variant, kernel, dimension, newton setting and tally: each
+/// instruction set against the reference, and all instruction sets equal to the bit.
+#[test]
+fn force_loops_equal_the_scalar_reference() {
+    let isas = Isa::all_available();
+    assert!(isas.contains(&Isa::Portable));
+    let mut checked = 0;
+    for kernel in KERNELS {
+        for (seed, every_law) in [(1, false), (2, true)] {
+            let c = Cloud::random(260, kernel.0, seed, every_law);
+            let pairs: usize = c.list.neigh.iter().map(|n| n.len()).sum();
+            assert!(pairs > 2000, "too few pairs: {pairs}");
+            for (morris, lrc) in [(false, false), (false, true), (true, false)] {
+                for visc in [Visc::Inviscid, Visc::TypePair, Visc::SomePairs, Visc::AllPairs] {
+                    for newton in [true, false] {
+                        for virial in [false, true] {
+                            let want = force(&c, None, morris, lrc, visc, kernel, newton, virial);
+                            let what =
+                                format!("morris {morris} lrc {lrc} {visc:?} kernel {kernel:?} newton {newton} virial {virial}");
+                            assert!(want.f.iter().flatten().all(|x| x.is_finite()), "{what}: reference not finite");
+                            let start = Out::new(c.n);
+                            assert!(
+                                want.f != start.f && want.drho != start.drho && want.desph != start.desph,
+                                "{what}: nothing computed"
+                            );
+                            assert_eq!(virial, want.virial != [0.0; 6], "{what}: virial");
+                            let first = force(&c, Some(isas[0]), morris, lrc, visc, kernel, newton, virial);
+                            for &isa in &isas {
+                                let got = force(&c, Some(isa), morris, lrc, visc, kernel, newton, virial);
+                                assert_close(&got, &want, 1e-13, &format!("{what} {isa:?}"));
+                                assert_eq!(got, first, "{what}: {isa:?} differs from {:?}", isas[0]);
+                                checked += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked >= 384);
+}
+
+/// A pair beyond its cutoff, a non-interacting type pair and a neighbour with special-bond
+/// bits contribute exactly what the reference gives (checked in the clouds above); here: a
+/// list whose lengths are every remainder modulo the lane count, down to a single neighbour.
+#[test]
+fn every_chunk_remainder_is_handled() {
+    for len in 0..=2 * LANES + 1 {
+        let mut c = Cloud::random(200, true, 5, false);
+        for n in c.list.neigh.iter_mut() {
+            n.truncate(len);
+        }
+        let want = force(&c, None, false, false, Visc::TypePair, (true, false), true, true);
+        for isa in Isa::all_available() {
+            let got = force(&c, Some(isa), false, false, Visc::TypePair, (true, false), true, true);
+            assert_close(&got, &want, 1e-13, &format!("{len} neighbours, {isa:?}"));
+        }
+    }
+}
+
+/// The same inputs give the same bits on every run.
+#[test]
+fn results_are_deterministic() {
+    let c = Cloud::random(300, true, 8, false);
+    for isa in Isa::all_available() {
+        let a = force(&c, Some(isa), false, true, Visc::SomePairs, (true, false), false, true);
+        let b = force(&c, Some(isa), false, true, Visc::SomePairs, (true, false), false, true);
+        assert_eq!(a, b);
+    }
+}
+
+/// A NaN in a neighbour's data reaches atom i's force, as in the reference (the pair styles'
+/// checks then name the atom), and does not leak into atoms that do not see that neighbour.
+#[test]
+fn nan_propagates_as_in_the_reference() {
+    let mut c = Cloud::random(200, true, 3, false);
+    let bad = c.nlocal + 2;
+    c.state[bad][0] = f64::NAN;
+    let want = force(&c, None, false, false, Visc::TypePair, (true, false), true, false);
+    for isa in Isa::all_available() {
+        let got = force(&c, Some(isa), false, false, Visc::TypePair, (true, false), true, false);
+        for (k, (g, w)) in got.f.iter().zip(&want.f).enumerate() {
+            for d in 0..3 {
+                assert_eq!(g[d].is_nan(), w[d].is_nan(), "atom {k}: {g:?} vs {w:?}");
+            }
+        }
+        assert!(got.f.iter().any(|f| f[0].is_nan()));
+    }
+}
+
+#[test]
+fn heat_conduction_equals_the_scalar_reference() {
+    for kernel in KERNELS {
+        let c = Cloud::random(260, kernel.0, 4, false);
+        let p = c.particles();
+        for newton in [true, false] {
+            let run = |isa: Option<Isa>| {
+                let mut de = Out::new(c.n).desph;
+                match (isa, kernel) {
+                    (None, (false, false)) => reference::heat_conduction::<Lucy<D2>, _>(&c.tab, &p, &mut de, &c.list, newton),
+                    (None, (true, false)) => reference::heat_conduction::<Lucy<D3>, _>(&c.tab, &p, &mut de, &c.list, newton),
+                    (None, (false, true)) => reference::heat_conduction::<Wendland<D2>, _>(&c.tab, &p, &mut de, &c.list, newton),
+                    (None, (true, true)) => reference::heat_conduction::<Wendland<D3>, _>(&c.tab, &p, &mut de, &c.list, newton),
+                    (Some(i), (false, false)) => heat_conduction_on::<Lucy<D2>, _>(i, &c.tab, &p, &mut de, &c.list, newton),
+                    (Some(i), (true, false)) => heat_conduction_on::<Lucy<D3>, _>(i, &c.tab, &p, &mut de, &c.list, newton),
+                    (Some(i), (false, true)) => heat_conduction_on::<Wendland<D2>, _>(i, &c.tab, &p, &mut de, &c.list, newton),
+                    (Some(i), (true, true)) => heat_conduction_on::<Wendland<D3>, _>(i, &c.tab, &p, &mut de, &c.list, newton),
+                }
+                de
+            };
+            let want = run(None);
+            let scale = want.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let first = run(Some(Isa::all_available()[0]));
+            for isa in Isa::all_available() {
+                let got = run(Some(isa));
+                for (k, (a, b)) in got.iter().zip(&want).enumerate() {
+                    assert!((a - b).abs() <= 1e-13 * scale, "{kernel:?} newton {newton} {isa:?}: desph[{k}] {a} vs {b}");
+                }
+                assert_eq!(got, first);
+            }
+        }
+    }
+}
+
+#[test]
+fn rho_sum_equals_the_scalar_reference() {
+    for (three_d, wendland) in KERNELS {
+        let c = Cloud::random(260, three_d, 6, false);
+        for newton in [true, false] {
+            for keep in [false, true] {
+                let run = |isa: Option<Isa>| {
+                    let mut rho = c.rho.clone();
+                    let k = if keep { Some((&c.mask[..], 2)) } else { None };
+                    macro_rules! go {
+                        ($d:ty, $w:expr) => {
+                            match isa {
+                                None => {
+                                    reference::rho_sum::<$d, _, $w>(&c.tab, &c.x, &c.typ, &mut rho, &c.list, c.nlocal, newton, k)
+                                }
+                                Some(i) => {
+                                    rho_sum_on::<$d, _, $w>(i, &c.tab, &c.x, &c.typ, &mut rho, &c.list, c.nlocal, newton, k)
+                                }
+                            }
+                        };
+                    }
+                    match (three_d, wendland) {
+                        (false, false) => go!(D2, false),
+                        (true, false) => go!(D3, false),
+                        (false, true) => go!(D2, true),
+                        (true, true) => go!(D3, true),
+                    }
+                    rho
+                };
+                let want = run(None);
+                let scale = want.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                let first = run(Some(Isa::all_available()[0]));
+                for isa in Isa::all_available() {
+                    let got = run(Some(isa));
+                    for (k, (a, b)) in got.iter().zip(&want).enumerate() {
+                        assert!(
+                            (a - b).abs() <= 1e-13 * scale,
+                            "3d {three_d} wendland {wendland} newton {newton} keep {keep} {isa:?}: rho[{k}] {a} vs {b}"
+                        );
+                    }
+                    assert_eq!(got, first);
+                }
+            }
+        }
+    }
+}
+
+/// On x86-64 this CPU must offer AVX2 to the tests (this project's machines do): otherwise the
+/// AVX2 loops would go untested here.
+#[test]
+#[cfg(target_arch = "x86_64")]
+fn avx2_is_tested_here() {
+    if std::env::var_os("DMP_ALLOW_NO_AVX2").is_none() {
+        assert!(Isa::Avx2.available(), "this CPU has no AVX2: the AVX2 loops are not tested (DMP_ALLOW_NO_AVX2=1 accepts that)");
+    }
+    assert_eq!(
+        super::simd::best(),
+        if std::env::var("DMP_SIMD").as_deref() == Ok("portable") { Isa::Portable } else { Isa::all_available()[0] }
+    );
+}

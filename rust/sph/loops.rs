@@ -277,6 +277,41 @@ pub(crate) fn within_cutoff<'a>(
     neigh.iter().map(move |&jraw| neighbour(xi, row, x, typ, jraw)).filter(|&(_, _, rsq, pc)| !(rsq >= pc.cutsq))
 }
 
+/// Run `$body` for each chunk of `$neigh` from `$k`, with `$full` a constant: true for the
+/// chunks that fill every lane (the compiler then drops the lane tests), false for the last
+/// one when it does not.
+macro_rules! for_chunks {
+    ($neigh:expr, |$k:ident, $full:ident| $body:block) => {
+        let n = $neigh.len();
+        let mut $k = 0;
+        while $k + LANES <= n {
+            const $full: bool = true;
+            $body
+            $k += LANES;
+        }
+        if $k < n {
+            const $full: bool = false;
+            $body
+        }
+    };
+}
+
+/// Run `$body` with `$pc` the [`PairLanes`] of the type pairs (`itype`, `$t[l]`) from `$row`:
+/// compiled twice, once for a chunk whose neighbours share a type (the common case: every
+/// constant one broadcast value) and once lane by lane. (Fields a loop does not read cost
+/// nothing: the compiler drops them.)
+macro_rules! with_pairs {
+    ($row:expr, $t:expr, |$pc:ident| $body:block) => {
+        if simd::one_type(&$t) {
+            let $pc = PairLanes::one(&$row[$t[0]]);
+            $body
+        } else {
+            let $pc = PairLanes::each($row, &$t);
+            $body
+        }
+    };
+}
+
 /// The [`PairConst`] of a chunk's lanes, field by field.
 #[derive(Clone, Copy)]
 pub struct PairLanes {
@@ -295,13 +330,10 @@ pub struct PairLanes {
 }
 
 impl PairLanes {
-    /// The constants of the type pairs (`itype`, t[l]) from `row`: one broadcast value for the
-    /// whole chunk when its neighbours share a type (the common case), else lane by lane.
-    /// (Fields a loop does not read cost nothing: the compiler drops them.)
+    /// Every lane with the type pair `pc`.
     #[inline(always)]
-    fn of(row: &[PairConst], t: &[usize; LANES]) -> Self {
-        if simd::one_type(t) {
-            let pc = &row[t[0]];
+    fn one(pc: &PairConst) -> Self {
+        {
             PairLanes {
                 cutsq: [pc.cutsq; LANES],
                 h: [pc.h; LANES],
@@ -316,7 +348,13 @@ impl PairLanes {
                 mred2: [pc.mred2; LANES],
                 law: [pc.law; LANES],
             }
-        } else {
+        }
+    }
+
+    /// Lane l with the type pair `row[t[l]]`.
+    #[inline(always)]
+    fn each(row: &[PairConst], t: &[usize; LANES]) -> Self {
+        {
             let pc: [&PairConst; LANES] = std::array::from_fn(|l| &row[t[l]]);
             PairLanes {
                 cutsq: pc.map(|p| p.cutsq),
@@ -421,26 +459,31 @@ pub(crate) fn monaghan_on<K: Kernel, T: Tally, L: NeighborList, V: Viscous, cons
     newton: bool,
     tally: &mut T,
 ) {
-    let job = Monaghan::<K, T, L, V, LJ_LRC> { tab, visc, state, p, out, list, newton, tally, kernel: PhantomData };
-    simd::run_on(isa, job)
+    // newton a constant of the loop: with it on, every j receives its share without a test
+    if newton {
+        simd::run_on(isa, Monaghan::<K, T, L, V, LJ_LRC, true> { tab, visc, state, p, out, list, tally, kernel: PhantomData })
+    } else {
+        simd::run_on(isa, Monaghan::<K, T, L, V, LJ_LRC, false> { tab, visc, state, p, out, list, tally, kernel: PhantomData })
+    }
 }
 
-struct Monaghan<'a, 'b, K, T, L, V, const LJ_LRC: bool> {
+struct Monaghan<'a, 'b, K, T, L, V, const LJ_LRC: bool, const NEWTON: bool> {
     tab: &'a TypePairs,
     visc: &'a V,
     state: &'a [[f64; 2]],
     p: &'a Particles<'a>,
     out: &'a mut Rates<'b>,
     list: &'a L,
-    newton: bool,
     tally: &'a mut T,
     kernel: PhantomData<K>,
 }
 
-impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool> Job for Monaghan<'_, '_, K, T, L, V, LJ_LRC> {
+impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool, const NEWTON: bool> Job
+    for Monaghan<'_, '_, K, T, L, V, LJ_LRC, NEWTON>
+{
     #[inline(always)]
     fn run(self) {
-        let Monaghan { tab, visc, state, p, out, list, newton, tally, .. } = self;
+        let Monaghan { tab, visc, state, p, out, list, tally, .. } = self;
         let nlocal = p.nlocal;
         // every per-atom array cut to the atoms' count, so that one test of j per lane lets the
         // compiler drop the bounds checks of the arrays it indexes
@@ -459,75 +502,76 @@ impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool> Job f
             let neigh = list.neighbors(i);
             let (mut sx, mut sy, mut sz, mut sdrho, mut sde) =
                 ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
-            for k in (0..neigh.len()).step_by(LANES) {
-                let (js, valid) = simd::chunk(neigh, k, nall);
+            for_chunks!(neigh, |k, FULL| {
+                let (js, valid) = simd::chunk::<FULL>(neigh, k, nall);
                 let (del, rsq, t) = gather_del(xi, x, typ, &js, &valid);
-                let pc = PairLanes::of(row, &t);
-                let alpha = if V::NONE { [0.0; LANES] } else { visc.alpha_lanes(&pc, ai, &js) };
-                // gather j's data, lane by lane
-                let mut g = [[0.0; LANES]; 6];
-                let mut owner = [false; LANES];
-                for l in 0..LANES {
-                    let j = js[l];
-                    let vj = v[j];
-                    let [pj, cj] = state[j];
-                    g[0][l] = vi[0] - vj[0];
-                    g[1][l] = vi[1] - vj[1];
-                    g[2][l] = vi[2] - vj[2];
-                    g[3][l] = pj;
-                    g[4][l] = cj;
-                    g[5][l] = rho[j];
-                    owner[l] = newton | (j < nlocal);
-                }
-                let [dvx, dvy, dvz, pj, cj, rhoj] = g;
-
-                let PairLanes { cutsq, h, ih, ihsq, eps_h2, mimj, jmass, lrc, .. } = pc;
-                // arithmetic, every lane at once
-                let wfd = kernel_lanes::<K>(&h, &rsq, &ih, &ihsq);
-                let (mut fx, mut fy, mut fz, mut de, mut wi, mut wj, mut fpair) =
-                    ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
-                for l in 0..LANES {
-                    let dvdr = del[0][l] * dvx[l] + del[1][l] * dvy[l] + del[2][l] * dvz[l];
-                    let psum = if LJ_LRC { (fi + lrc[l]) + (pj[l] + lrc[l]) } else { fi + pj[l] };
-                    let fp = if V::NONE {
-                        -mimj[l] * psum * wfd[l]
-                    } else {
-                        // evaluated for every lane and kept for approaching pairs (a select)
-                        let pi = -(alpha[l] * h[l] * (ci + cj[l]) * dvdr) / ((rsq[l] + eps_h2[l]) * (rhoi + rhoj[l]));
-                        let pi = if dvdr < 0.0 { pi } else { 0.0 };
-                        -mimj[l] * (psum + pi) * wfd[l]
-                    };
-                    let keep = inside(rsq[l], cutsq[l]);
-                    let wdv = dvdr * wfd[l];
-                    fpair[l] = fp;
-                    fx[l] = if keep { del[0][l] * fp } else { 0.0 };
-                    fy[l] = if keep { del[1][l] * fp } else { 0.0 };
-                    fz[l] = if keep { del[2][l] * fp } else { 0.0 };
-                    de[l] = if keep { -0.5 * fp * dvdr } else { 0.0 };
-                    wi[l] = if keep { jmass[l] * wdv } else { 0.0 };
-                    wj[l] = if keep { imass * wdv } else { 0.0 };
-                }
-                simd::add(&mut sx, &fx);
-                simd::add(&mut sy, &fy);
-                simd::add(&mut sz, &fz);
-                simd::add(&mut sdrho, &wi);
-                simd::add(&mut sde, &de);
-                // j's shares, lane by lane in list order; +0.0 (an exact no-op) where the lane
-                // is off or j is a ghost another rank owns
-                for l in 0..LANES {
-                    let j = js[l];
-                    let w = owner[l];
-                    let fj = &mut f[j];
-                    fj[0] -= if w { fx[l] } else { 0.0 };
-                    fj[1] -= if w { fy[l] } else { 0.0 };
-                    fj[2] -= if w { fz[l] } else { 0.0 };
-                    desph[j] += if w { de[l] } else { 0.0 };
-                    drho[j] += if w { wj[l] } else { 0.0 };
-                    if inside(rsq[l], cutsq[l]) {
-                        tally.pair(i, j, fpair[l], [del[0][l], del[1][l], del[2][l]]);
+                with_pairs!(row, t, |pc| {
+                    let alpha = if V::NONE { [0.0; LANES] } else { visc.alpha_lanes(&pc, ai, &js) };
+                    // gather j's data, lane by lane
+                    let mut g = [[0.0; LANES]; 6];
+                    let mut owner = [false; LANES];
+                    for l in 0..LANES {
+                        let j = js[l];
+                        let vj = v[j];
+                        let [pj, cj] = state[j];
+                        g[0][l] = vi[0] - vj[0];
+                        g[1][l] = vi[1] - vj[1];
+                        g[2][l] = vi[2] - vj[2];
+                        g[3][l] = pj;
+                        g[4][l] = cj;
+                        g[5][l] = rho[j];
+                        owner[l] = NEWTON || j < nlocal;
                     }
-                }
-            }
+                    let [dvx, dvy, dvz, pj, cj, rhoj] = g;
+
+                    let PairLanes { cutsq, h, ih, ihsq, eps_h2, mimj, jmass, lrc, .. } = pc;
+                    // arithmetic, every lane at once
+                    let wfd = kernel_lanes::<K>(&h, &rsq, &ih, &ihsq);
+                    let (mut fx, mut fy, mut fz, mut de, mut wi, mut wj, mut fpair) =
+                        ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+                    for l in 0..LANES {
+                        let dvdr = del[0][l] * dvx[l] + del[1][l] * dvy[l] + del[2][l] * dvz[l];
+                        let psum = if LJ_LRC { (fi + lrc[l]) + (pj[l] + lrc[l]) } else { fi + pj[l] };
+                        let fp = if V::NONE {
+                            -mimj[l] * psum * wfd[l]
+                        } else {
+                            // evaluated for every lane and kept for approaching pairs (a select)
+                            let pi = -(alpha[l] * h[l] * (ci + cj[l]) * dvdr) / ((rsq[l] + eps_h2[l]) * (rhoi + rhoj[l]));
+                            let pi = if dvdr < 0.0 { pi } else { 0.0 };
+                            -mimj[l] * (psum + pi) * wfd[l]
+                        };
+                        let keep = inside(rsq[l], cutsq[l]);
+                        let wdv = dvdr * wfd[l];
+                        fpair[l] = fp;
+                        fx[l] = if keep { del[0][l] * fp } else { 0.0 };
+                        fy[l] = if keep { del[1][l] * fp } else { 0.0 };
+                        fz[l] = if keep { del[2][l] * fp } else { 0.0 };
+                        de[l] = if keep { -0.5 * fp * dvdr } else { 0.0 };
+                        wi[l] = if keep { jmass[l] * wdv } else { 0.0 };
+                        wj[l] = if keep { imass * wdv } else { 0.0 };
+                    }
+                    simd::add(&mut sx, &fx);
+                    simd::add(&mut sy, &fy);
+                    simd::add(&mut sz, &fz);
+                    simd::add(&mut sdrho, &wi);
+                    simd::add(&mut sde, &de);
+                    // j's shares, lane by lane in list order; +0.0 (an exact no-op) where the lane
+                    // is off or j is a ghost another rank owns
+                    for l in 0..LANES {
+                        let j = js[l];
+                        let w = owner[l];
+                        let fj = &mut f[j];
+                        fj[0] -= if w { fx[l] } else { 0.0 };
+                        fj[1] -= if w { fy[l] } else { 0.0 };
+                        fj[2] -= if w { fz[l] } else { 0.0 };
+                        desph[j] += if w { de[l] } else { 0.0 };
+                        drho[j] += if w { wj[l] } else { 0.0 };
+                        if inside(rsq[l], cutsq[l]) {
+                            tally.pair(i, j, fpair[l], [del[0][l], del[1][l], del[2][l]]);
+                        }
+                    }
+                });
+            });
             f[i] = [f[i][0] + simd::sum(&sx), f[i][1] + simd::sum(&sy), f[i][2] + simd::sum(&sz)];
             drho[i] += simd::sum(&sdrho);
             desph[i] += simd::sum(&sde);
@@ -568,8 +612,12 @@ pub(crate) fn morris_on<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
     tally: &mut T,
 ) {
     let inv_rho = if V::NONE { Vec::new() } else { inverses(&p.rho[..p.x.len()]) };
-    let job = Morris::<K, T, L, V> { tab, visc, state, p, inv_rho: &inv_rho, out, list, newton, tally, kernel: PhantomData };
-    simd::run_on(isa, job)
+    let inv_rho = &inv_rho;
+    if newton {
+        simd::run_on(isa, Morris::<K, T, L, V, true> { tab, visc, state, p, inv_rho, out, list, tally, kernel: PhantomData })
+    } else {
+        simd::run_on(isa, Morris::<K, T, L, V, false> { tab, visc, state, p, inv_rho, out, list, tally, kernel: PhantomData })
+    }
 }
 
 /// 1/v of every entry.
@@ -577,7 +625,7 @@ fn inverses(v: &[f64]) -> Vec<f64> {
     v.iter().map(|&r| 1.0 / r).collect()
 }
 
-struct Morris<'a, 'b, K, T, L, V> {
+struct Morris<'a, 'b, K, T, L, V, const NEWTON: bool> {
     tab: &'a TypePairs,
     visc: &'a V,
     state: &'a [[f64; 2]],
@@ -586,15 +634,14 @@ struct Morris<'a, 'b, K, T, L, V> {
     inv_rho: &'a [f64],
     out: &'a mut Rates<'b>,
     list: &'a L,
-    newton: bool,
     tally: &'a mut T,
     kernel: PhantomData<K>,
 }
 
-impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous> Job for Morris<'_, '_, K, T, L, V> {
+impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const NEWTON: bool> Job for Morris<'_, '_, K, T, L, V, NEWTON> {
     #[inline(always)]
     fn run(self) {
-        let Morris { tab, visc, state, p, inv_rho, out, list, newton, tally, .. } = self;
+        let Morris { tab, visc, state, p, inv_rho, out, list, tally, .. } = self;
         let nlocal = p.nlocal;
         let nall = p.x.len();
         let (x, v, typ, state) = (p.x, &p.v[..nall], &p.typ[..nall], &state[..nall]);
@@ -613,74 +660,75 @@ impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous> Job for Morris<'_, '_, K,
             let neigh = list.neighbors(i);
             let (mut sx, mut sy, mut sz, mut sdrho, mut sde) =
                 ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
-            for k in (0..neigh.len()).step_by(LANES) {
-                let (js, valid) = simd::chunk(neigh, k, nall);
+            for_chunks!(neigh, |k, FULL| {
+                let (js, valid) = simd::chunk::<FULL>(neigh, k, nall);
                 let (del, rsq, t) = gather_del(xi, x, typ, &js, &valid);
-                let pc = PairLanes::of(row, &t);
-                let musum = if V::NONE { [0.0; LANES] } else { visc.mu_sum_lanes(&pc, ai, &js) };
-                let mut g = [[0.0; LANES]; 5];
-                let mut owner = [false; LANES];
-                for l in 0..LANES {
-                    let j = js[l];
-                    let vj = v[j];
-                    g[0][l] = vi[0] - vj[0];
-                    g[1][l] = vi[1] - vj[1];
-                    g[2][l] = vi[2] - vj[2];
-                    g[3][l] = state[j][0];
-                    g[4][l] = if V::NONE { 0.0 } else { inv_rho[j] };
-                    owner[l] = newton | (j < nlocal);
-                }
-                let [dvx, dvy, dvz, pj, inv_rhoj] = g;
-                let PairLanes { cutsq, h, ih, ihsq, mimj, jmass, .. } = pc;
-                let wfd = kernel_lanes::<K>(&h, &rsq, &ih, &ihsq);
-                let (mut fx, mut fy, mut fz, mut de, mut wi, mut wj) =
-                    ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
-                for l in 0..LANES {
-                    let dvdr = del[0][l] * dvx[l] + del[1][l] * dvy[l] + del[2][l] * dvz[l];
-                    let fpair = -mimj[l] * (fi + pj[l]) * wfd[l];
-                    let keep = inside(rsq[l], cutsq[l]);
-                    let (gx, gy, gz, e) = if V::NONE {
-                        (del[0][l] * fpair, del[1][l] * fpair, del[2][l] * fpair, -0.5 * (fpair * dvdr))
-                    } else {
-                        // (μ_i + μ_j)/(ρ_i ρ_j) m_i m_j F_ij
-                        let fvisc = musum[l] * (inv_rhoi * inv_rhoj[l]) * (mimj[l] * wfd[l]);
-                        let vsq = dvx[l] * dvx[l] + dvy[l] * dvy[l] + dvz[l] * dvz[l];
-                        (
-                            del[0][l] * fpair + dvx[l] * fvisc,
-                            del[1][l] * fpair + dvy[l] * fvisc,
-                            del[2][l] * fpair + dvz[l] * fvisc,
-                            -0.5 * (fpair * dvdr + fvisc * vsq),
-                        )
-                    };
-                    let wdv = dvdr * wfd[l];
-                    fx[l] = if keep { gx } else { 0.0 };
-                    fy[l] = if keep { gy } else { 0.0 };
-                    fz[l] = if keep { gz } else { 0.0 };
-                    de[l] = if keep { e } else { 0.0 };
-                    wi[l] = if keep { jmass[l] * wdv } else { 0.0 };
-                    wj[l] = if keep { imass * wdv } else { 0.0 };
-                }
-                simd::add(&mut sx, &fx);
-                simd::add(&mut sy, &fy);
-                simd::add(&mut sz, &fz);
-                simd::add(&mut sdrho, &wi);
-                simd::add(&mut sde, &de);
-                for l in 0..LANES {
-                    let j = js[l];
-                    let w = owner[l];
-                    let fj = &mut f[j];
-                    fj[0] -= if w { fx[l] } else { 0.0 };
-                    fj[1] -= if w { fy[l] } else { 0.0 };
-                    fj[2] -= if w { fz[l] } else { 0.0 };
-                    desph[j] += if w { de[l] } else { 0.0 };
-                    drho[j] += if w { wj[l] } else { 0.0 };
-                    // the viscous force is not along Δx: the virial takes the whole force, so
-                    // that it is the f·r sum LAMMPS takes with newton on
-                    if inside(rsq[l], cutsq[l]) {
-                        tally.pair_xyz(i, j, [fx[l], fy[l], fz[l]], [del[0][l], del[1][l], del[2][l]]);
+                with_pairs!(row, t, |pc| {
+                    let musum = if V::NONE { [0.0; LANES] } else { visc.mu_sum_lanes(&pc, ai, &js) };
+                    let mut g = [[0.0; LANES]; 5];
+                    let mut owner = [false; LANES];
+                    for l in 0..LANES {
+                        let j = js[l];
+                        let vj = v[j];
+                        g[0][l] = vi[0] - vj[0];
+                        g[1][l] = vi[1] - vj[1];
+                        g[2][l] = vi[2] - vj[2];
+                        g[3][l] = state[j][0];
+                        g[4][l] = if V::NONE { 0.0 } else { inv_rho[j] };
+                        owner[l] = NEWTON || j < nlocal;
                     }
-                }
-            }
+                    let [dvx, dvy, dvz, pj, inv_rhoj] = g;
+                    let PairLanes { cutsq, h, ih, ihsq, mimj, jmass, .. } = pc;
+                    let wfd = kernel_lanes::<K>(&h, &rsq, &ih, &ihsq);
+                    let (mut fx, mut fy, mut fz, mut de, mut wi, mut wj) =
+                        ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+                    for l in 0..LANES {
+                        let dvdr = del[0][l] * dvx[l] + del[1][l] * dvy[l] + del[2][l] * dvz[l];
+                        let fpair = -mimj[l] * (fi + pj[l]) * wfd[l];
+                        let keep = inside(rsq[l], cutsq[l]);
+                        let (gx, gy, gz, e) = if V::NONE {
+                            (del[0][l] * fpair, del[1][l] * fpair, del[2][l] * fpair, -0.5 * (fpair * dvdr))
+                        } else {
+                            // (μ_i + μ_j)/(ρ_i ρ_j) m_i m_j F_ij
+                            let fvisc = musum[l] * (inv_rhoi * inv_rhoj[l]) * (mimj[l] * wfd[l]);
+                            let vsq = dvx[l] * dvx[l] + dvy[l] * dvy[l] + dvz[l] * dvz[l];
+                            (
+                                del[0][l] * fpair + dvx[l] * fvisc,
+                                del[1][l] * fpair + dvy[l] * fvisc,
+                                del[2][l] * fpair + dvz[l] * fvisc,
+                                -0.5 * (fpair * dvdr + fvisc * vsq),
+                            )
+                        };
+                        let wdv = dvdr * wfd[l];
+                        fx[l] = if keep { gx } else { 0.0 };
+                        fy[l] = if keep { gy } else { 0.0 };
+                        fz[l] = if keep { gz } else { 0.0 };
+                        de[l] = if keep { e } else { 0.0 };
+                        wi[l] = if keep { jmass[l] * wdv } else { 0.0 };
+                        wj[l] = if keep { imass * wdv } else { 0.0 };
+                    }
+                    simd::add(&mut sx, &fx);
+                    simd::add(&mut sy, &fy);
+                    simd::add(&mut sz, &fz);
+                    simd::add(&mut sdrho, &wi);
+                    simd::add(&mut sde, &de);
+                    for l in 0..LANES {
+                        let j = js[l];
+                        let w = owner[l];
+                        let fj = &mut f[j];
+                        fj[0] -= if w { fx[l] } else { 0.0 };
+                        fj[1] -= if w { fy[l] } else { 0.0 };
+                        fj[2] -= if w { fz[l] } else { 0.0 };
+                        desph[j] += if w { de[l] } else { 0.0 };
+                        drho[j] += if w { wj[l] } else { 0.0 };
+                        // the viscous force is not along Δx: the virial takes the whole force, so
+                        // that it is the f·r sum LAMMPS takes with newton on
+                        if inside(rsq[l], cutsq[l]) {
+                            tally.pair_xyz(i, j, [fx[l], fy[l], fz[l]], [del[0][l], del[1][l], del[2][l]]);
+                        }
+                    }
+                });
+            });
             f[i] = [f[i][0] + simd::sum(&sx), f[i][1] + simd::sum(&sy), f[i][2] + simd::sum(&sz)];
             drho[i] += simd::sum(&sdrho);
             desph[i] += simd::sum(&sde);
@@ -705,23 +753,27 @@ pub(crate) fn heat_conduction_on<K: Kernel, L: NeighborList>(
     newton: bool,
 ) {
     let inv_rho = inverses(&p.rho[..p.x.len()]);
-    simd::run_on(isa, Heat::<K, L> { tab, p, inv_rho: &inv_rho, desph, list, newton, kernel: PhantomData })
+    let inv_rho = &inv_rho;
+    if newton {
+        simd::run_on(isa, Heat::<K, L, true> { tab, p, inv_rho, desph, list, kernel: PhantomData })
+    } else {
+        simd::run_on(isa, Heat::<K, L, false> { tab, p, inv_rho, desph, list, kernel: PhantomData })
+    }
 }
 
-struct Heat<'a, K, L> {
+struct Heat<'a, K, L, const NEWTON: bool> {
     tab: &'a TypePairs,
     p: &'a Particles<'a>,
     inv_rho: &'a [f64],
     desph: &'a mut [f64],
     list: &'a L,
-    newton: bool,
     kernel: PhantomData<K>,
 }
 
-impl<K: Kernel, L: NeighborList> Job for Heat<'_, K, L> {
+impl<K: Kernel, L: NeighborList, const NEWTON: bool> Job for Heat<'_, K, L, NEWTON> {
     #[inline(always)]
     fn run(self) {
-        let Heat { tab, p, inv_rho, desph, list, newton, .. } = self;
+        let Heat { tab, p, inv_rho, desph, list, .. } = self;
         let nlocal = p.nlocal;
         let nall = p.x.len();
         let (x, inv_rho, esph, typ) = (p.x, &inv_rho[..nall], &p.esph[..nall], &p.typ[..nall]);
@@ -733,30 +785,32 @@ impl<K: Kernel, L: NeighborList> Job for Heat<'_, K, L> {
             let row = tab.row(typ[i] as usize);
             let neigh = list.neighbors(i);
             let mut sde = [0.0; LANES];
-            for k in (0..neigh.len()).step_by(LANES) {
-                let (js, valid) = simd::chunk(neigh, k, nall);
+            for_chunks!(neigh, |k, FULL| {
+                let (js, valid) = simd::chunk::<FULL>(neigh, k, nall);
                 let (_, rsq, t) = gather_del(xi, x, typ, &js, &valid);
-                let PairLanes { cutsq, h, ih, ihsq, mred2, param, .. } = PairLanes::of(row, &t);
-                let (mut inv_rhoj, mut ej) = ([0.0; LANES], [0.0; LANES]);
-                let mut owner = [false; LANES];
-                for l in 0..LANES {
-                    let j = js[l];
-                    inv_rhoj[l] = inv_rho[j];
-                    ej[l] = esph[j];
-                    owner[l] = newton | (j < nlocal);
-                }
-                let wfd = kernel_lanes::<K>(&h, &rsq, &ih, &ihsq);
-                let mut de = [0.0; LANES];
-                for l in 0..LANES {
-                    // 2 m_i m_j/(m_i + m_j) (1/ρ_i + 1/ρ_j) D (E_i − E_j) F_ij
-                    let q = mred2[l] * (inv_rhoi + inv_rhoj[l]) * (param[l] * (ei - ej[l]) * wfd[l]);
-                    de[l] = if inside(rsq[l], cutsq[l]) { q } else { 0.0 };
-                }
-                simd::add(&mut sde, &de);
-                for l in 0..LANES {
-                    desph[js[l]] -= if owner[l] { de[l] } else { 0.0 };
-                }
-            }
+                with_pairs!(row, t, |pc| {
+                    let PairLanes { cutsq, h, ih, ihsq, mred2, param, .. } = pc;
+                    let (mut inv_rhoj, mut ej) = ([0.0; LANES], [0.0; LANES]);
+                    let mut owner = [false; LANES];
+                    for l in 0..LANES {
+                        let j = js[l];
+                        inv_rhoj[l] = inv_rho[j];
+                        ej[l] = esph[j];
+                        owner[l] = NEWTON || j < nlocal;
+                    }
+                    let wfd = kernel_lanes::<K>(&h, &rsq, &ih, &ihsq);
+                    let mut de = [0.0; LANES];
+                    for l in 0..LANES {
+                        // 2 m_i m_j/(m_i + m_j) (1/ρ_i + 1/ρ_j) D (E_i − E_j) F_ij
+                        let q = mred2[l] * (inv_rhoi + inv_rhoj[l]) * (param[l] * (ei - ej[l]) * wfd[l]);
+                        de[l] = if inside(rsq[l], cutsq[l]) { q } else { 0.0 };
+                    }
+                    simd::add(&mut sde, &de);
+                    for l in 0..LANES {
+                        desph[js[l]] -= if owner[l] { de[l] } else { 0.0 };
+                    }
+                });
+            });
             desph[i] += simd::sum(&sde);
         }
     }
@@ -852,28 +906,33 @@ impl<D: Dim, L: NeighborList, const WENDLAND: bool, const KEEP: bool> Job for Rh
             let mi = row[itype].jmass;
             let neigh = list.neighbors(i);
             let mut srho = [0.0; LANES];
-            for k in (0..neigh.len()).step_by(LANES) {
-                let (js, valid) = simd::chunk(neigh, k, nall);
+            for_chunks!(neigh, |k, FULL| {
+                let (js, valid) = simd::chunk::<FULL>(neigh, k, nall);
                 let (_, rsq, t) = gather_del(xi, x, typ, &js, &valid);
-                let PairLanes { cutsq, ih, ihsq, jmass, .. } = PairLanes::of(row, &t);
-                let mut receives = [false; LANES];
-                for l in 0..LANES {
-                    receives[l] = !kept(js[l]);
-                }
-                // beyond the cutoff (NaN too) both atoms receive +0.0
-                let (mut wi, mut wj) = ([0.0; LANES], [0.0; LANES]);
-                for l in 0..LANES {
-                    let w =
-                        if WENDLAND { wendland_w_sq::<D>(rsq[l], ih[l], ihsq[l]) } else { D::quartic_w(rsq[l], ih[l], ihsq[l]) };
-                    let w = if rsq[l] < cutsq[l] { w } else { 0.0 };
-                    wi[l] = jmass[l] * w;
-                    wj[l] = mi * w;
-                }
-                simd::add(&mut srho, &wi);
-                for l in 0..LANES {
-                    rho[js[l]] += if receives[l] { wj[l] } else { 0.0 };
-                }
-            }
+                with_pairs!(row, t, |pc| {
+                    let PairLanes { cutsq, ih, ihsq, jmass, .. } = pc;
+                    let mut receives = [false; LANES];
+                    for l in 0..LANES {
+                        receives[l] = !kept(js[l]);
+                    }
+                    // beyond the cutoff (NaN too) both atoms receive +0.0
+                    let (mut wi, mut wj) = ([0.0; LANES], [0.0; LANES]);
+                    for l in 0..LANES {
+                        let w = if WENDLAND {
+                            wendland_w_sq::<D>(rsq[l], ih[l], ihsq[l])
+                        } else {
+                            D::quartic_w(rsq[l], ih[l], ihsq[l])
+                        };
+                        let w = if rsq[l] < cutsq[l] { w } else { 0.0 };
+                        wi[l] = jmass[l] * w;
+                        wj[l] = mi * w;
+                    }
+                    simd::add(&mut srho, &wi);
+                    for l in 0..LANES {
+                        rho[js[l]] += if receives[l] { wj[l] } else { 0.0 };
+                    }
+                });
+            });
             if !kept(i) {
                 rho[i] += simd::sum(&srho);
             }

@@ -80,16 +80,18 @@ pub fn run_on<J: Job>(isa: Isa, job: J) {
 /// cleared) and whether the lane holds one. Lanes past the end repeat the chunk's first
 /// neighbour (so that every load stays valid) and are dropped by the caller.
 #[inline(always)]
-pub fn chunk(neigh: &[i32], k: usize, nall: usize) -> ([usize; LANES], [bool; LANES]) {
-    let m = neigh.len() - k;
+pub fn chunk<const FULL: bool>(neigh: &[i32], k: usize, nall: usize) -> ([usize; LANES], [bool; LANES]) {
+    let m = if FULL { LANES } else { neigh.len() - k };
     let mut js = [0usize; LANES];
-    let mut valid = [false; LANES];
+    let mut valid = [true; LANES];
     for l in 0..LANES {
-        let jraw = neigh[k + if l < m { l } else { 0 }];
+        let jraw = if FULL { neigh[k + l] } else { neigh[k + if l < m { l } else { 0 }] };
         let j = (jraw & super::NEIGHMASK) as usize;
         assert!(j < nall, "neighbour index {j} beyond the {nall} atoms");
         js[l] = j;
-        valid[l] = l < m;
+        if !FULL {
+            valid[l] = l < m;
+        }
     }
     (js, valid)
 }

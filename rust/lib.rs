@@ -8,8 +8,9 @@
 //! [`bond`] (the Kelvin–Voigt bond `kv`), [`integrate`] (the `fix sph` integrators), [`ev`]
 //! (LAMMPS' energy/virial shares, for pair and bond styles), [`args`] (argument parsing with
 //! LAMMPS-style error messages).
-//! [`ffi`] is the one thin module that holds every `extern "C"` entry and all `unsafe`:
-//! it turns LAMMPS' raw arrays into slices and results into status codes.
+//! [`ffi`] is the one thin module that holds every `extern "C"` entry and all `unsafe` but one:
+//! it turns LAMMPS' raw arrays into slices and results into status codes. (The other is the
+//! call of the AVX2-compiled pair loops after the CPU check, in `sph/loops/simd/arch.rs`.)
 
 pub mod args;
 pub mod bond;

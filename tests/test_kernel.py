@@ -68,7 +68,12 @@ class KernelKeyword(unittest.TestCase):
         explicit = box_deck().replace('"variable kw string \'\'"', '"variable kw string \'kernel lucy\'"')
         self.assertIn("'kernel lucy'", explicit)
         self.assertEqual(self.box(deck=explicit), dmp)
-        self.assertEqual(self.box(binary="ref"), dmp)
+        # upstream's to the A/B suite's thermo tolerance (1e-9 relative, tests/test_ab.py): the
+        # vectorised loops are no longer upstream's to the bit (issue #15)
+        ref = self.box(binary="ref")
+        self.assertEqual(len(ref), len(dmp))
+        for a, b in zip(ref, dmp):
+            self.assertLessEqual(abs(a - b), 1e-9 * max(abs(a), abs(b), 1e-300), (ref, dmp))
 
     def test_wendland_differs_and_is_rank_independent(self):
         for style in ("taitwater", "morris", "idealgas"):

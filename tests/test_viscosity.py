@@ -216,7 +216,12 @@ class ConstantLawAB(lmptest.ABCase):
                 ref, dmp = self.ab(deck, np)
                 first_ref = lmptest.read_dump(ref.path("ab_last.dump"))[-1]
                 first_dmp = lmptest.read_dump(dmp.path("ab_last.dump"))[-1]
-                self.assertEqual(first_ref["fx"], first_dmp["fx"], "bit for bit")
+                # the A/B suite's per-atom tolerance (1e-12 of the column's largest magnitude): the
+                # vectorised loops are no longer upstream's to the bit (issue #15)
+                scale = max(abs(v) for v in first_ref["fx"])
+                self.assertEqual(len(first_ref["fx"]), len(first_dmp["fx"]))
+                for a_, b_ in zip(first_ref["fx"], first_dmp["fx"]):
+                    self.assertLessEqual(abs(a_ - b_), 1e-12 * scale, "fx")
 
 
 ISOTHERMAL_DECK = """

@@ -443,6 +443,9 @@ pub fn monaghan<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: 
     newton: bool,
     tally: &mut T,
 ) {
+    if short_lists(list) {
+        return reference::monaghan::<K, T, L, V, LJ_LRC>(tab, visc, state, p, out, list, newton, tally);
+    }
     monaghan_on::<K, T, L, V, LJ_LRC>(simd::best(), tab, visc, state, p, out, list, newton, tally)
 }
 
@@ -595,6 +598,9 @@ pub fn morris<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
     newton: bool,
     tally: &mut T,
 ) {
+    if short_lists(list) {
+        return reference::morris::<K, T, L, V>(tab, visc, state, p, out, list, newton, tally);
+    }
     morris_on::<K, T, L, V>(simd::best(), tab, visc, state, p, out, list, newton, tally)
 }
 
@@ -740,6 +746,9 @@ impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const NEWTON: bool> Job f
 /// dE_i/dt += 2 m_i m_j/(m_i + m_j) (ρ_i + ρ_j)/(ρ_i ρ_j) D (E_i − E_j) F_ij, the opposite for j,
 /// with (ρ_i + ρ_j)/(ρ_i ρ_j) = 1/ρ_i + 1/ρ_j from 1/ρ per atom. Vectorised as [`monaghan`].
 pub fn heat_conduction<K: Kernel, L: NeighborList>(tab: &TypePairs, p: &Particles, desph: &mut [f64], list: &L, newton: bool) {
+    if short_lists(list) {
+        return reference::heat_conduction::<K, L>(tab, p, desph, list, newton);
+    }
     heat_conduction_on::<K, L>(simd::best(), tab, p, desph, list, newton)
 }
 
@@ -840,6 +849,9 @@ pub fn rho_sum<D: Dim, L: NeighborList, const WENDLAND: bool>(
     newton: bool,
     keep: Option<(&[i32], i32)>,
 ) {
+    if short_lists(list) {
+        return reference::rho_sum::<D, L, WENDLAND>(tab, x, typ, rho, list, nlocal, newton, keep);
+    }
     rho_sum_on::<D, L, WENDLAND>(simd::best(), tab, x, typ, rho, list, nlocal, newton, keep)
 }
 
@@ -940,7 +952,16 @@ impl<D: Dim, L: NeighborList, const WENDLAND: bool, const KEEP: bool> Job for Rh
     }
 }
 
-#[cfg(test)]
+/// Whether the half lists average fewer than two chunks' worth of neighbours per atom (2D decks:
+/// about 10): then the lanes of the last, partly filled chunk cost more than vectorising saves
+/// (callgrind: `water_collapse`'s pair computes 611.6 M instructions vectorised against 441.8 M
+/// scalar), and the scalar loops run. One pass over the list's lengths per compute.
+fn short_lists<L: NeighborList>(list: &L) -> bool {
+    let n = list.len();
+    let entries: usize = (0..n).map(|ii| list.neighbors(list.atom(ii)).len()).sum();
+    entries < 2 * LANES * n
+}
+
 mod reference;
 
 #[cfg(test)]

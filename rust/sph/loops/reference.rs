@@ -1,5 +1,6 @@
 //! The scalar loops as they were before vectorisation (upstream's operation order, one
-//! neighbour at a time): the reference the vectorised loops are tested against.
+//! neighbour at a time): the reference the vectorised loops are tested against, and the loops
+//! that run where the neighbour lists are short (see `short_lists`).
 
 use super::{kernel_fd, neighbour, within_cutoff, PairConst, TypePairs, Viscous};
 use crate::sph::kernel::{wendland_w0, wendland_w_sq, Dim, Kernel};

@@ -13,22 +13,22 @@
 //! instability at many neighbours) and smoother at the support than Lucy.
 
 /// 60/π: the 2D Lucy (1/r) dW/dr prefactor, times h⁻⁶ · (h − r)².
-pub const LUCY_FD_2D: f64 = 19.098593171027440292;
+pub const LUCY_FD_2D: f64 = 19.09859317102744;
 /// 315/(4π): the 3D Lucy (1/r) dW/dr prefactor, times h⁻⁷ · (h − r)².
-pub const LUCY_FD_3D: f64 = 25.066903536973515383;
+pub const LUCY_FD_3D: f64 = 25.066903536973516;
 /// 5/π: the 2D quartic kernel normalisation, times h⁻².
-pub const QUARTIC_W_2D: f64 = 1.5915494309189533576;
+pub const QUARTIC_W_2D: f64 = 1.5915494309189533;
 /// 3465/(512π): the 3D quartic kernel normalisation used by `sph/rhosum`, times h⁻³.
-pub const QUARTIC_W_3D: f64 = 2.1541870227086614782;
+pub const QUARTIC_W_3D: f64 = 2.1541870227086615;
 
 /// 140/π: the 2D Wendland C2 (1/r) dW/dr prefactor, times h⁻⁴ · (1 − q)³.
-pub const WENDLAND_FD_2D: f64 = 44.563384065730693996;
+pub const WENDLAND_FD_2D: f64 = 44.563384065730695;
 /// 210/π: the 3D Wendland C2 (1/r) dW/dr prefactor, times h⁻⁵ · (1 − q)³.
-pub const WENDLAND_FD_3D: f64 = 66.845076098596040994;
+pub const WENDLAND_FD_3D: f64 = 66.84507609859604;
 /// 7/π: the 2D Wendland C2 normalisation, times h⁻².
-pub const WENDLAND_W_2D: f64 = 2.2281692032865346998;
+pub const WENDLAND_W_2D: f64 = 2.2281692032865346;
 /// 21/(2π): the 3D Wendland C2 normalisation, times h⁻³.
-pub const WENDLAND_W_3D: f64 = 3.3422538049298020497;
+pub const WENDLAND_W_3D: f64 = 3.342253804929802;
 
 /// Spatial dimension, chosen once per compute and baked into the loops.
 pub trait Dim {

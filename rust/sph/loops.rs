@@ -274,7 +274,7 @@ pub(crate) fn within_cutoff<'a>(
     typ: &'a [i32],
     neigh: &'a [i32],
 ) -> impl Iterator<Item = (usize, [f64; 3], f64, &'a PairConst)> + 'a {
-    neigh.iter().map(move |&jraw| neighbour(xi, row, x, typ, jraw)).filter(|&(_, _, rsq, pc)| !(rsq >= pc.cutsq))
+    neigh.iter().map(move |&jraw| neighbour(xi, row, x, typ, jraw)).filter(|&(_, _, rsq, pc)| inside(rsq, pc.cutsq))
 }
 
 /// Run `$body` for each chunk of `$neigh` from `$k`, with `$full` a constant: true for the
@@ -414,6 +414,7 @@ fn kernel_lanes<K: Kernel>(h: &Lanes, rsq: &Lanes, ih: &Lanes, ihsq: &Lanes) -> 
 /// Whether the lane is within its cutoff: r² not at or beyond cut² (NaN is kept, so that the
 /// pair styles' checks report it).
 #[inline(always)]
+#[allow(clippy::neg_cmp_op_on_partial_ord, reason = "NaN must count as inside, which `<` would not")]
 fn inside(rsq: f64, cutsq: f64) -> bool {
     !(rsq >= cutsq)
 }

@@ -214,6 +214,7 @@ pub fn heat_conduction<K: Kernel, L: NeighborList>(tab: &TypePairs, p: &Particle
 /// that follows (the pair is in both ranks' lists). Atoms whose mask has a bit of
 /// `keep = (mask, bits)` keep their density and receive nothing (ghost copies included, so
 /// the reverse communication brings them +0.0); their neighbours still count them.
+#[allow(clippy::too_many_arguments, reason = "the signature of the loop it is the reference of")]
 pub fn rho_sum<D: Dim, L: NeighborList, const WENDLAND: bool>(
     tab: &TypePairs,
     x: &[[f64; 3]],

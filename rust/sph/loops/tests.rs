@@ -43,8 +43,11 @@ impl Cloud {
         let mut r = Lcg(seed);
         let n1 = NTYPES + 1;
         let cmax: f64 = 0.5;
-        let side =
-            if three_d { (n as f64 * 4.19 * cmax.powi(3) / 30.0).cbrt() } else { (n as f64 * 3.14 * cmax * cmax / 15.0).sqrt() };
+        let side = if three_d {
+            (n as f64 * 4.19 * cmax.powi(3) / 30.0).cbrt()
+        } else {
+            (n as f64 * std::f64::consts::PI * cmax * cmax / 15.0).sqrt()
+        };
         let x: Vec<[f64; 3]> = (0..n)
             .map(|_| {
                 let p = r.vec3(side);
@@ -176,6 +179,7 @@ enum Visc {
 
 /// Run the force loop `morris` (else Monaghan, with the LJ correction if `lrc`) on `c`,
 /// through the reference (`isa` None) or the vectorised loop with `isa`.
+#[allow(clippy::too_many_arguments, reason = "every choice the loops make is a test parameter")]
 fn force(
     c: &Cloud,
     isa: Option<Isa>,

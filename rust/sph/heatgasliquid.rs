@@ -598,7 +598,7 @@ pub fn parse_settings(words: &[&str], ntypes: usize) -> Result<Settings> {
             "R" => gas_constant = Some(a.real(k + 1, "R", Bound::Positive)?),
             "kernel" => {
                 kernel = Some(match words[k + 1] {
-                    "lucy" => KernelKind::Standard,
+                    "lucy" => KernelKind::Lucy,
                     "wendland" => KernelKind::Wendland,
                     w => {
                         return Err(a.error(format!("pair_style argument {} (kernel) must be lucy or wendland, got '{w}'", k + 2)))
@@ -648,7 +648,7 @@ pub fn parse_settings(words: &[&str], ntypes: usize) -> Result<Settings> {
             (None, None)
         }
     };
-    let (mean, kernel) = (mean.unwrap_or(MeanKind::Arithmetic), kernel.unwrap_or_default());
+    let (mean, kernel) = (mean.unwrap_or(MeanKind::Arithmetic), kernel.unwrap_or(KernelKind::Lucy));
     Ok(Settings { liquid, gas, mean, kernel, ltypes, gtypes })
 }
 

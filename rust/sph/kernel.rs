@@ -76,13 +76,25 @@ impl<D: Dim> Kernel for Wendland<D> {
     }
 }
 
-/// Which kernel a pair style uses (`pair_style ... kernel NAME`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+/// Which kernel a pair style uses (`pair_style ... kernel NAME`): the force and heat styles
+/// `lucy` (upstream's, their default) or `wendland`; `sph/rhosum` `quartic` (upstream's, its
+/// default) or `wendland`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum KernelKind {
-    /// Lucy for the force and heat styles, the quartic kernel for `sph/rhosum` (upstream's)
-    #[default]
-    Standard,
+    Lucy,
+    Quartic,
     Wendland,
+}
+
+impl KernelKind {
+    /// The keyword's value that names it.
+    pub fn name(self) -> &'static str {
+        match self {
+            KernelKind::Lucy => "lucy",
+            KernelKind::Quartic => "quartic",
+            KernelKind::Wendland => "wendland",
+        }
+    }
 }
 
 /// Wendland C2 W at r² = rsq < h², for `sph/rhosum`'s sum; `ih` = 1/h, `ihsq` = 1/h².

@@ -247,7 +247,7 @@ pub trait PairStyle {
     fn settings(&mut self, words: &[&str]) -> Result<()> {
         let b = self.base_mut();
         let a = Args::new(&b.label, "pair_style", words);
-        b.kernel = parse_kernel(&a, words, &[], "lucy")?;
+        b.kernel = parse_kernel(&a, words, &[], KernelKind::Lucy)?;
         Ok(())
     }
 
@@ -325,7 +325,7 @@ pub struct Base {
 
 impl Base {
     pub fn new(label: String) -> Self {
-        Base { label, table: TypeTable::default(), kernel: KernelKind::default(), acoustic: None, warned: None }
+        Base { label, table: TypeTable::default(), kernel: KernelKind::Lucy, acoustic: None, warned: None }
     }
 
     /// The cutoff of a type pair, for LAMMPS' `init_one`.
@@ -498,7 +498,8 @@ pub struct ScenePair {
 
 /// The `pair_style` words after the style's `fixed` ones: nothing, or `kernel NAME` with NAME
 /// `standard` (the style's default kernel) or `wendland`.
-pub fn parse_kernel(a: &Args, words: &[&str], fixed: &[&str], standard: &str) -> Result<KernelKind> {
+pub fn parse_kernel(a: &Args, words: &[&str], fixed: &[&str], default: KernelKind) -> Result<KernelKind> {
+    let standard = default.name();
     let n = fixed.len();
     if words.len() != n && words.len() != n + 2 {
         let syntax = fixed.iter().map(|s| s.to_string()).chain([format!("[kernel {standard}|wendland]")]);
@@ -510,13 +511,13 @@ pub fn parse_kernel(a: &Args, words: &[&str], fixed: &[&str], standard: &str) ->
         )));
     }
     if words.len() == n {
-        return Ok(KernelKind::Standard);
+        return Ok(default);
     }
     if words[n] != "kernel" {
         return Err(a.error(format!("pair_style: unknown keyword '{}' (expected kernel)", words[n])));
     }
     match words[n + 1] {
-        w if w == standard => Ok(KernelKind::Standard),
+        w if w == standard => Ok(default),
         "wendland" => Ok(KernelKind::Wendland),
         w => Err(a.error(format!("pair_style kernel must be {standard} or wendland, got '{w}'"))),
     }
@@ -711,12 +712,12 @@ pub trait KernelLoop {
 /// place where they become types, so that they cost nothing per pair. `tally` `None`: no
 /// virial asked for.
 pub fn with_kernel<B: KernelLoop>(three_d: bool, kernel: KernelKind, tally: Option<&mut VirialTally>, body: B) {
-    use KernelKind::{Standard, Wendland as W};
+    use KernelKind::{Lucy as L, Quartic as Q, Wendland as W};
     match (three_d, kernel, tally) {
-        (true, Standard, Some(t)) => body.run::<Lucy<D3>, D3, false, _>(t),
-        (true, Standard, None) => body.run::<Lucy<D3>, D3, false, _>(&mut NoTally),
-        (false, Standard, Some(t)) => body.run::<Lucy<D2>, D2, false, _>(t),
-        (false, Standard, None) => body.run::<Lucy<D2>, D2, false, _>(&mut NoTally),
+        (true, L | Q, Some(t)) => body.run::<Lucy<D3>, D3, false, _>(t),
+        (true, L | Q, None) => body.run::<Lucy<D3>, D3, false, _>(&mut NoTally),
+        (false, L | Q, Some(t)) => body.run::<Lucy<D2>, D2, false, _>(t),
+        (false, L | Q, None) => body.run::<Lucy<D2>, D2, false, _>(&mut NoTally),
         (true, W, Some(t)) => body.run::<Wendland<D3>, D3, true, _>(t),
         (true, W, None) => body.run::<Wendland<D3>, D3, true, _>(&mut NoTally),
         (false, W, Some(t)) => body.run::<Wendland<D2>, D2, true, _>(t),

@@ -4,7 +4,7 @@
 //! `pair_style sph/rhosum nstep [kernel quartic|wendland]`, `pair_coeff I J h`; the
 //! self-density of type t uses the h of the t–t pair.
 
-use super::kernel::{Dim, Kernel};
+use super::kernel::{Dim, Kernel, KernelKind};
 use super::loops::{self, TypePairs};
 use super::pair::{parse_kernel, with_kernel, Base, KernelLoop, PairStyle, VirialRequest};
 use super::tally::Tally;
@@ -22,7 +22,9 @@ pub struct RhoSum {
 
 impl PairStyle for RhoSum {
     fn new(label: String) -> Self {
-        RhoSum { base: Base::new(label), nstep: 0 }
+        let mut base = Base::new(label);
+        base.kernel = KernelKind::Quartic;
+        RhoSum { base, nstep: 0 }
     }
 
     fn base(&self) -> &Base {
@@ -39,7 +41,7 @@ impl PairStyle for RhoSum {
         if words.len() == 1 || words.len() == 3 {
             self.nstep = a.integer(0, "nstep", 0)?;
         }
-        self.base.kernel = parse_kernel(&a, words, &["nstep"], "quartic")?;
+        self.base.kernel = parse_kernel(&a, words, &["nstep"], KernelKind::Quartic)?;
         Ok(())
     }
 

@@ -41,13 +41,14 @@ fn kernel_keyword() {
         let mut p = SphPair::new(kind);
         let lead: &[&str] = if kind == PairKind::RhoSum { &["1"] } else { &[] };
         let with = |extra: &[&'static str]| [lead, extra].concat();
+        let default = if kind == PairKind::RhoSum { KernelKind::Quartic } else { KernelKind::Lucy };
         p.settings(&with(&[])).unwrap();
-        assert_eq!(p.kernel(), KernelKind::Standard);
+        assert_eq!(p.kernel(), default);
         p.settings(&with(&["kernel", "wendland"])).unwrap();
         assert_eq!(p.kernel(), KernelKind::Wendland);
-        let standard = if kind == PairKind::RhoSum { "quartic" } else { "lucy" };
+        let standard = default.name();
         p.settings(&with(&["kernel", standard])).unwrap();
-        assert_eq!(p.kernel(), KernelKind::Standard);
+        assert_eq!(p.kernel(), default);
         let e = p.settings(&with(&["kernel", "gauss"])).unwrap_err().0;
         assert!(e.contains(&format!("pair_style kernel must be {standard} or wendland, got 'gauss'")), "{e}");
         let e = p.settings(&with(&["kernal", "wendland"])).unwrap_err().0;

@@ -13,7 +13,7 @@
 //! The style changes only desph; the sum of E is conserved to round-off.
 
 use super::kernel::{Dim, Kernel, KernelKind};
-use super::loops::{kernel_fd, within_cutoff, TypePairs};
+use super::loops::{self, TypePairs};
 use super::pair::{with_kernel, KernelLoop, TypeTable};
 use super::tally::Tally;
 use super::{NeighborList, Particles};
@@ -168,45 +168,32 @@ impl Settings {
 /// (only differences enter); `kappa` the per-type conductivities; the j atom gets the opposite
 /// increment when it is owned or newton is on.
 pub struct Exchange<'a, 'p, L> {
+    /// the type-pair constants, with the pair conductance K_ij as `param`
     pub tab: &'a TypePairs,
-    pub kappa: &'a [f64],
     pub p: &'a Particles<'p>,
     pub temp: &'a [f64],
     pub desph: &'a mut [f64],
     pub list: &'a L,
     pub newton: bool,
-    pub mean: MeanKind,
 }
 
 impl<L: NeighborList> KernelLoop for Exchange<'_, '_, L> {
     fn run<K: Kernel, D: Dim, const WENDLAND: bool, T: Tally>(self, _tally: &mut T) {
-        match self.mean {
-            MeanKind::Arithmetic => self.exchange::<K, Arithmetic>(),
-            MeanKind::Harmonic => self.exchange::<K, Harmonic>(),
-        }
+        let Exchange { tab, p, temp, desph, list, newton } = self;
+        loops::heat_exchange::<K, L>(tab, p, temp, desph, list, newton)
     }
 }
 
-impl<L: NeighborList> Exchange<'_, '_, L> {
-    fn exchange<K: Kernel, M: Mean>(self) {
-        let Exchange { tab, kappa, p, temp, desph, list, newton, .. } = self;
-        let nlocal = p.nlocal;
-        for ii in 0..list.len() {
-            let i = list.atom(ii);
-            let itype = p.typ[i] as usize;
-            let row = &tab.pairs[itype * tab.n1..(itype + 1) * tab.n1];
-            let (rho_i, t_i, kappa_i) = (p.rho[i], temp[i], kappa[itype]);
-            for (j, _, rsq, pc) in within_cutoff(p.x[i], row, p.x, p.typ, list.neighbors(i)) {
-                let wfd = kernel_fd::<K>(pc, rsq);
-                let kij = M::conductance(kappa_i, kappa[p.typ[j] as usize]);
-                let de = pc.mimj / (rho_i * p.rho[j]) * kij * (t_i - temp[j]) * wfd;
-                desph[i] += de;
-                if newton || j < nlocal {
-                    desph[j] -= de;
-                }
-            }
+/// K_ij of every type pair (row-major over (ntypes + 1)²) from the types' conductivities.
+fn conductances(kappa: &[f64], mean: MeanKind) -> Vec<f64> {
+    let n1 = kappa.len();
+    let mut k = vec![0.0; n1 * n1];
+    for it in 0..n1 {
+        for jt in 0..n1 {
+            k[it * n1 + jt] = mean.conductance(kappa[it], kappa[jt]);
         }
     }
+    k
 }
 
 // ---------------------------------------------------------------------------------------
@@ -502,9 +489,9 @@ impl HeatGasLiquid {
         };
         self.fill_temperatures(p)?;
         let t = &self.table;
-        let tab = &TypePairs::new(n1, cutsq, &t.cut, &t.transport, p.mass, &[], false);
-        let (kappa, temp) = (&self.kappa[..], &self.temp[..]);
-        with_kernel(three_d, kernel, None, Exchange { tab, kappa, p, temp, desph, list, newton, mean });
+        let tab = &TypePairs::new(n1, cutsq, &t.cut, &conductances(&self.kappa, mean), p.mass, &[], false);
+        let temp = &self.temp[..];
+        with_kernel(three_d, kernel, None, Exchange { tab, p, temp, desph, list, newton });
         Ok(())
     }
 }

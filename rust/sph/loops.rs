@@ -762,36 +762,84 @@ pub(crate) fn heat_conduction_on<K: Kernel, L: NeighborList>(
     list: &L,
     newton: bool,
 ) {
+    heat_on::<K, L, false>(isa, tab, p, p.esph, desph, list, newton)
+}
+
+/// The liquid–gas exchange of `sph/heatgasliquid` (Cleary & Monaghan 1999, the paper's
+/// Section 5): dE_i/dt += (m_i m_j/(ρ_i ρ_j)) K_ij (T_i − T_j) F_ij, the opposite for j, with
+/// the pair conductance K_ij of the two types in the table's `param`, `temp` per atom (local
+/// and ghost) and 1/(ρ_i ρ_j) = (1/ρ_i)(1/ρ_j) from 1/ρ per atom. Vectorised as [`monaghan`].
+pub fn heat_exchange<K: Kernel, L: NeighborList>(
+    tab: &TypePairs,
+    p: &Particles,
+    temp: &[f64],
+    desph: &mut [f64],
+    list: &L,
+    newton: bool,
+) {
+    if short_lists(list) {
+        return reference::heat_exchange::<K, L>(tab, p, temp, desph, list, newton);
+    }
+    heat_exchange_on::<K, L>(simd::best(), tab, p, temp, desph, list, newton)
+}
+
+/// [`heat_exchange`] with the instruction set `isa`.
+pub(crate) fn heat_exchange_on<K: Kernel, L: NeighborList>(
+    isa: Isa,
+    tab: &TypePairs,
+    p: &Particles,
+    temp: &[f64],
+    desph: &mut [f64],
+    list: &L,
+    newton: bool,
+) {
+    heat_on::<K, L, true>(isa, tab, p, temp, desph, list, newton)
+}
+
+/// The heat loops: `u` the exchanged potential (E for conduction, T for the exchange), the
+/// density factor 1/ρ_i + 1/ρ_j with 2 m_i m_j/(m_i + m_j) (conduction) or, with `PRODUCT`,
+/// (1/ρ_i)(1/ρ_j) with m_i m_j (the exchange).
+fn heat_on<K: Kernel, L: NeighborList, const PRODUCT: bool>(
+    isa: Isa,
+    tab: &TypePairs,
+    p: &Particles,
+    u: &[f64],
+    desph: &mut [f64],
+    list: &L,
+    newton: bool,
+) {
     let inv_rho = inverses(&p.rho[..p.x.len()]);
     let inv_rho = &inv_rho;
     if newton {
-        simd::run_on(isa, Heat::<K, L, true> { tab, p, inv_rho, desph, list, kernel: PhantomData })
+        simd::run_on(isa, Heat::<K, L, PRODUCT, true> { tab, p, u, inv_rho, desph, list, kernel: PhantomData })
     } else {
-        simd::run_on(isa, Heat::<K, L, false> { tab, p, inv_rho, desph, list, kernel: PhantomData })
+        simd::run_on(isa, Heat::<K, L, PRODUCT, false> { tab, p, u, inv_rho, desph, list, kernel: PhantomData })
     }
 }
 
-struct Heat<'a, K, L, const NEWTON: bool> {
+struct Heat<'a, K, L, const PRODUCT: bool, const NEWTON: bool> {
     tab: &'a TypePairs,
     p: &'a Particles<'a>,
+    /// the exchanged potential per atom (esph, or the temperature)
+    u: &'a [f64],
     inv_rho: &'a [f64],
     desph: &'a mut [f64],
     list: &'a L,
     kernel: PhantomData<K>,
 }
 
-impl<K: Kernel, L: NeighborList, const NEWTON: bool> Job for Heat<'_, K, L, NEWTON> {
+impl<K: Kernel, L: NeighborList, const PRODUCT: bool, const NEWTON: bool> Job for Heat<'_, K, L, PRODUCT, NEWTON> {
     #[inline(always)]
     fn run(self) {
-        let Heat { tab, p, inv_rho, desph, list, .. } = self;
+        let Heat { tab, p, u, inv_rho, desph, list, .. } = self;
         let nlocal = p.nlocal;
         let nall = p.x.len();
-        let (x, inv_rho, esph, typ) = (p.x, &inv_rho[..nall], &p.esph[..nall], &p.typ[..nall]);
+        let (x, inv_rho, u, typ) = (p.x, &inv_rho[..nall], &u[..nall], &p.typ[..nall]);
         let desph = &mut desph[..nall];
         for ii in 0..list.len() {
             let i = list.atom(ii);
             let xi = x[i];
-            let (inv_rhoi, ei) = (inv_rho[i], esph[i]);
+            let (inv_rhoi, ui) = (inv_rho[i], u[i]);
             let row = tab.row(typ[i] as usize);
             let neigh = list.neighbors(i);
             let mut sde = [0.0; LANES];
@@ -799,20 +847,22 @@ impl<K: Kernel, L: NeighborList, const NEWTON: bool> Job for Heat<'_, K, L, NEWT
                 let (js, valid) = simd::chunk::<FULL>(neigh, k, nall);
                 let (_, rsq, t) = gather_del(xi, x, typ, &js, &valid);
                 with_pairs!(row, t, |pc| {
-                    let PairLanes { cutsq, h, ih, ihsq, mred2, param, .. } = pc;
-                    let (mut inv_rhoj, mut ej) = ([0.0; LANES], [0.0; LANES]);
+                    let PairLanes { cutsq, h, ih, ihsq, mred2, mimj, param, .. } = pc;
+                    let (mut inv_rhoj, mut uj) = ([0.0; LANES], [0.0; LANES]);
                     let mut owner = [false; LANES];
                     for l in 0..LANES {
                         let j = js[l];
                         inv_rhoj[l] = inv_rho[j];
-                        ej[l] = esph[j];
+                        uj[l] = u[j];
                         owner[l] = NEWTON || j < nlocal;
                     }
                     let wfd = kernel_lanes::<K>(&h, &rsq, &ih, &ihsq);
                     let mut de = [0.0; LANES];
                     for l in 0..LANES {
-                        // 2 m_i m_j/(m_i + m_j) (1/ρ_i + 1/ρ_j) D (E_i − E_j) F_ij
-                        let q = mred2[l] * (inv_rhoi + inv_rhoj[l]) * (param[l] * (ei - ej[l]) * wfd[l]);
+                        // 2 m_i m_j/(m_i + m_j) (1/ρ_i + 1/ρ_j) D (E_i − E_j) F_ij, or
+                        // m_i m_j (1/ρ_i)(1/ρ_j) K_ij (T_i − T_j) F_ij
+                        let dens = if PRODUCT { mimj[l] * (inv_rhoi * inv_rhoj[l]) } else { mred2[l] * (inv_rhoi + inv_rhoj[l]) };
+                        let q = dens * (param[l] * (ui - uj[l]) * wfd[l]);
                         de[l] = if inside(rsq[l], cutsq[l]) { q } else { 0.0 };
                     }
                     simd::add(&mut sde, &de);

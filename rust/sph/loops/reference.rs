@@ -202,6 +202,37 @@ pub fn heat_conduction<K: Kernel, L: NeighborList>(tab: &TypePairs, p: &Particle
     }
 }
 
+/// The liquid–gas exchange of `sph/heatgasliquid` ([`super::heat_exchange`]), one pair at a
+/// time: m_i m_j/(ρ_i ρ_j) K_ij (T_i − T_j) F_ij with K_ij the table's `param`.
+pub fn heat_exchange<K: Kernel, L: NeighborList>(
+    tab: &TypePairs,
+    p: &Particles,
+    temp: &[f64],
+    desph: &mut [f64],
+    list: &L,
+    newton: bool,
+) {
+    let nlocal = p.nlocal;
+    let nall = p.x.len();
+    let (x, rho, temp, typ) = (p.x, &p.rho[..nall], &temp[..nall], &p.typ[..nall]);
+    let desph = &mut desph[..nall];
+    for ii in 0..list.len() {
+        let i = list.atom(ii);
+        let (rhoi, ti) = (rho[i], temp[i]);
+        let row = tab.row_ref(typ[i] as usize);
+        let mut de_i = desph[i];
+        for (j, _, rsq, pc) in within_cutoff(x[i], row, x, typ, list.neighbors(i)) {
+            let wfd = kernel_fd::<K>(pc, rsq);
+            let de = pc.mimj / (rhoi * rho[j]) * pc.param * (ti - temp[j]) * wfd;
+            de_i += de;
+            if newton || j < nlocal {
+                desph[j] -= de;
+            }
+        }
+        desph[i] = de_i;
+    }
+}
+
 /// Density by summation, as `sph/rhosum`: ρ_i = m_i W(0) + Σ_j m_j W(r_ij), with the quartic
 /// kernel (`WENDLAND`: the Wendland C2 kernel) and the self-contribution's h that of the i–i
 /// pair. Over a half neighbour list, each pair's W is computed once and added to both atoms:

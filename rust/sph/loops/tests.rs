@@ -377,6 +377,54 @@ fn heat_conduction_equals_the_scalar_reference() {
     }
 }
 
+/// The exchange of `sph/heatgasliquid`, with the tables' `param` as K_ij and one more per-atom
+/// array as the temperatures.
+#[test]
+fn heat_exchange_equals_the_scalar_reference() {
+    for kernel in KERNELS {
+        let c = Cloud::random(260, kernel.0, 8, false);
+        let p = c.particles();
+        let temp: Vec<f64> = c.visc_atom.iter().map(|a| 300.0 + 100.0 * a).collect();
+        for newton in [true, false] {
+            let run = |isa: Option<Isa>| {
+                let mut de = Out::new(c.n).desph;
+                macro_rules! go {
+                    ($k:ty) => {
+                        match isa {
+                            None => reference::heat_exchange::<$k, _>(&c.tab, &p, &temp, &mut de, &c.list, newton),
+                            Some(i) => heat_exchange_on::<$k, _>(i, &c.tab, &p, &temp, &mut de, &c.list, newton),
+                        }
+                    };
+                }
+                match kernel {
+                    (false, false) => go!(Lucy<D2>),
+                    (true, false) => go!(Lucy<D3>),
+                    (false, true) => go!(Wendland<D2>),
+                    (true, true) => go!(Wendland<D3>),
+                }
+                de
+            };
+            let want = run(None);
+            let scale = want.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            assert!(scale > 0.0);
+            let first = run(Some(Isa::all_available()[0]));
+            for isa in Isa::all_available() {
+                let got = run(Some(isa));
+                for (k, (a, b)) in got.iter().zip(&want).enumerate() {
+                    assert!((a - b).abs() <= 1e-13 * scale, "{kernel:?} newton {newton} {isa:?}: desph[{k}] {a} vs {b}");
+                }
+                assert_eq!(got, first);
+            }
+            // the exchange conserves energy with newton on (every pair's share reaches both atoms)
+            if newton {
+                let start: f64 = Out::new(c.n).desph.iter().sum();
+                let total: f64 = want.iter().sum::<f64>() - start;
+                assert!(total.abs() <= 1e-12 * scale * c.n as f64, "Σ desph changed by {total}");
+            }
+        }
+    }
+}
+
 #[test]
 fn rho_sum_equals_the_scalar_reference() {
     for (three_d, wendland) in KERNELS {

@@ -163,10 +163,10 @@ impl Settings {
     }
 }
 
-/// The exchange over a half neighbour list, for the kernel `K` of [`with_kernel`]: `temp`
-/// holds every local and ghost atom's temperature, or the temperature less a common offset
-/// (only differences enter); `kappa` the per-type conductivities; the j atom gets the opposite
-/// increment when it is owned or newton is on.
+/// The exchange over a half neighbour list ([`loops::heat_exchange`]), for the kernel `K` of
+/// [`with_kernel`]: `temp` holds every local and ghost atom's temperature, or the temperature
+/// less a common offset (only differences enter); the j atom gets the opposite increment when it
+/// is owned or newton is on.
 pub struct Exchange<'a, 'p, L> {
     /// the type-pair constants, with the pair conductance K_ij as `param`
     pub tab: &'a TypePairs,
@@ -184,7 +184,9 @@ impl<L: NeighborList> KernelLoop for Exchange<'_, '_, L> {
     }
 }
 
-/// K_ij of every type pair (row-major over (ntypes + 1)²) from the types' conductivities.
+/// K_ij of every type pair (row-major over (ntypes + 1)²) from the types' conductivities (NaN
+/// for two types of zero conductivity with the harmonic mean, as the pair itself would give;
+/// type pairs the style does not map have a zero cutoff and never enter the loop's sum).
 fn conductances(kappa: &[f64], mean: MeanKind) -> Vec<f64> {
     let n1 = kappa.len();
     let mut k = vec![0.0; n1 * n1];

@@ -1003,14 +1003,24 @@ impl<D: Dim, L: NeighborList, const WENDLAND: bool, const KEEP: bool> Job for Rh
     }
 }
 
-/// Whether the half lists average fewer than two chunks' worth of neighbours per atom (2D decks:
-/// about 10): then the lanes of the last, partly filled chunk cost more than vectorising saves
-/// (callgrind: `water_collapse`'s pair computes 611.6 M instructions vectorised against 441.8 M
-/// scalar), and the scalar loops run. One pass over the list's lengths per compute.
+/// Whether the scalar loops run instead of the vectorised ones: these take [`LANES`] neighbours
+/// of an atom at a time, and where the lists are short the empty lanes of the partly filled
+/// chunks cost more than the vectors save. Timed (doc/performance.md): `water_collapse` (2D, 9.8
+/// neighbours per atom, 76 % of the chunks' lanes filled) is faster scalar, Pair 2.5–2.9 s
+/// against 3.5–4.0 s; `sph_heat_conduction_3d` (15.9 per atom, 92 % filled) is faster
+/// vectorised, 0.46–0.62 s against 0.62–0.75 s. So the vectorised loops run where the lists
+/// average two chunks or more, or at least one and fill 7/8 of their chunks' lanes. One pass
+/// over the lists' lengths per compute.
 fn short_lists<L: NeighborList>(list: &L) -> bool {
-    let n = list.len();
-    let entries: usize = (0..n).map(|ii| list.neighbors(list.atom(ii)).len()).sum();
-    entries < 2 * LANES * n
+    let (mut entries, mut lanes) = (0usize, 0usize);
+    for ii in 0..list.len() {
+        let m = list.neighbors(list.atom(ii)).len();
+        entries += m;
+        lanes += m.div_ceil(LANES) * LANES;
+    }
+    let long = entries >= 2 * LANES * list.len();
+    let filled = entries >= LANES * list.len() && 8 * entries >= 7 * lanes;
+    !(long || filled)
 }
 
 mod reference;

@@ -472,6 +472,26 @@ fn rho_sum_equals_the_scalar_reference() {
     }
 }
 
+/// The scalar loops take the lists that would leave many lanes empty: fewer than two chunks per
+/// atom on average and less than 7/8 of the chunks' lanes filled, or less than one chunk.
+#[test]
+fn short_lists_go_to_the_scalar_loops() {
+    let list = |lens: &[usize]| OwnedList {
+        atoms: (0..lens.len()).collect(),
+        neigh: lens.iter().map(|&m| (0..m as i32).collect()).collect(),
+    };
+    let short = |lens: &[usize]| short_lists(&list(lens));
+    assert!(short(&[10, 10, 10])); // 2D: 10 of 16 lanes
+    assert!(short(&[12, 9, 11, 8])); // water_collapse-like
+    assert!(!short(&[16, 16])); // two full chunks
+    assert!(!short(&[15, 16, 15, 14])); // 60 of 64 lanes: sph_heat_conduction_3d-like
+    assert!(short(&[13, 13])); // 26 of 32 lanes
+    assert!(!short(&[40, 44, 42])); // 3D boxes: long
+    assert!(!short(&[8, 8, 8])); // every lane filled
+    assert!(short(&[7, 7, 7])); // filled, but less than a chunk per atom
+    assert!(!short(&[])); // nothing to run either way
+}
+
 /// On x86-64 this CPU must offer AVX2 to the tests (this project's machines do): otherwise the
 /// AVX2 loops would go untested here.
 #[test]

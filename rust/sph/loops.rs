@@ -747,22 +747,7 @@ impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const NEWTON: bool> Job f
 /// dE_i/dt += 2 m_i m_j/(m_i + m_j) (ρ_i + ρ_j)/(ρ_i ρ_j) D (E_i − E_j) F_ij, the opposite for j,
 /// with (ρ_i + ρ_j)/(ρ_i ρ_j) = 1/ρ_i + 1/ρ_j from 1/ρ per atom. Vectorised as [`monaghan`].
 pub fn heat_conduction<K: Kernel, L: NeighborList>(tab: &TypePairs, p: &Particles, desph: &mut [f64], list: &L, newton: bool) {
-    if short_lists(list) {
-        return reference::heat_conduction::<K, L>(tab, p, desph, list, newton);
-    }
-    heat_conduction_on::<K, L>(simd::best(), tab, p, desph, list, newton)
-}
-
-/// [`heat_conduction`] with the instruction set `isa`.
-pub(crate) fn heat_conduction_on<K: Kernel, L: NeighborList>(
-    isa: Isa,
-    tab: &TypePairs,
-    p: &Particles,
-    desph: &mut [f64],
-    list: &L,
-    newton: bool,
-) {
-    heat_on::<K, L, false>(isa, tab, p, p.esph, desph, list, newton)
+    heat::<K, L, false>(tab, p, p.esph, desph, list, newton)
 }
 
 /// The liquid–gas exchange of `sph/heatgasliquid` (Cleary & Monaghan 1999, the paper's
@@ -777,29 +762,28 @@ pub fn heat_exchange<K: Kernel, L: NeighborList>(
     list: &L,
     newton: bool,
 ) {
-    if short_lists(list) {
-        return reference::heat_exchange::<K, L>(tab, p, temp, desph, list, newton);
-    }
-    heat_exchange_on::<K, L>(simd::best(), tab, p, temp, desph, list, newton)
+    heat::<K, L, true>(tab, p, temp, desph, list, newton)
 }
 
-/// [`heat_exchange`] with the instruction set `isa`.
-pub(crate) fn heat_exchange_on<K: Kernel, L: NeighborList>(
-    isa: Isa,
+/// [`heat_on`] with this CPU's instruction set, or the scalar loop for short lists.
+fn heat<K: Kernel, L: NeighborList, const PRODUCT: bool>(
     tab: &TypePairs,
     p: &Particles,
-    temp: &[f64],
+    u: &[f64],
     desph: &mut [f64],
     list: &L,
     newton: bool,
 ) {
-    heat_on::<K, L, true>(isa, tab, p, temp, desph, list, newton)
+    if short_lists(list) {
+        return reference::heat::<K, L, PRODUCT>(tab, p, u, desph, list, newton);
+    }
+    heat_on::<K, L, PRODUCT>(simd::best(), tab, p, u, desph, list, newton)
 }
 
 /// The heat loops: `u` the exchanged potential (E for conduction, T for the exchange), the
 /// density factor 1/ρ_i + 1/ρ_j with 2 m_i m_j/(m_i + m_j) (conduction) or, with `PRODUCT`,
-/// (1/ρ_i)(1/ρ_j) with m_i m_j (the exchange).
-fn heat_on<K: Kernel, L: NeighborList, const PRODUCT: bool>(
+/// (1/ρ_i)(1/ρ_j) with m_i m_j (the exchange), with the instruction set `isa`.
+pub(crate) fn heat_on<K: Kernel, L: NeighborList, const PRODUCT: bool>(
     isa: Isa,
     tab: &TypePairs,
     p: &Particles,

@@ -175,55 +175,38 @@ pub fn morris<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
     }
 }
 
-/// Heat conduction between SPH particles (Cleary & Monaghan 1999) for `sph/heatconduction`:
-/// dE_i/dt += 2 m_i m_j/(m_i + m_j) (ρ_i + ρ_j)/(ρ_i ρ_j) D (E_i − E_j) F_ij, the opposite for j.
-pub fn heat_conduction<K: Kernel, L: NeighborList>(tab: &TypePairs, p: &Particles, desph: &mut [f64], list: &L, newton: bool) {
-    let nlocal = p.nlocal;
-    let nall = p.x.len();
-    let (x, rho, esph, typ) = (p.x, &p.rho[..nall], &p.esph[..nall], &p.typ[..nall]);
-    let desph = &mut desph[..nall];
-    for ii in 0..list.len() {
-        let i = list.atom(ii);
-        let xi = x[i];
-        let (rhoi, ei) = (rho[i], esph[i]);
-        let row = tab.row_ref(typ[i] as usize);
-        let mut de_i = desph[i];
-        for (j, _, rsq, pc) in within_cutoff(xi, row, x, typ, list.neighbors(i)) {
-            let wfd = kernel_fd::<K>(pc, rsq);
-            let mut de = pc.mred2;
-            de *= (rhoi + rho[j]) / (rhoi * rho[j]);
-            de *= pc.param * (ei - esph[j]) * wfd;
-            de_i += de;
-            if newton || j < nlocal {
-                desph[j] -= de;
-            }
-        }
-        desph[i] = de_i;
-    }
-}
-
-/// The liquid–gas exchange of `sph/heatgasliquid` ([`super::heat_exchange`]), one pair at a
-/// time: m_i m_j/(ρ_i ρ_j) K_ij (T_i − T_j) F_ij with K_ij the table's `param`.
-pub fn heat_exchange<K: Kernel, L: NeighborList>(
+/// The heat loops ([`super::heat_on`]) one pair at a time, `u` the exchanged potential: heat
+/// conduction (Cleary & Monaghan 1999) for `sph/heatconduction`, dE_i/dt += 2 m_i m_j/(m_i +
+/// m_j) (ρ_i + ρ_j)/(ρ_i ρ_j) D (E_i − E_j) F_ij, or with `PRODUCT` the liquid–gas exchange of
+/// `sph/heatgasliquid`, m_i m_j/(ρ_i ρ_j) K_ij (T_i − T_j) F_ij with K_ij the table's `param`;
+/// the opposite for j.
+pub fn heat<K: Kernel, L: NeighborList, const PRODUCT: bool>(
     tab: &TypePairs,
     p: &Particles,
-    temp: &[f64],
+    u: &[f64],
     desph: &mut [f64],
     list: &L,
     newton: bool,
 ) {
     let nlocal = p.nlocal;
     let nall = p.x.len();
-    let (x, rho, temp, typ) = (p.x, &p.rho[..nall], &temp[..nall], &p.typ[..nall]);
+    let (x, rho, u, typ) = (p.x, &p.rho[..nall], &u[..nall], &p.typ[..nall]);
     let desph = &mut desph[..nall];
     for ii in 0..list.len() {
         let i = list.atom(ii);
-        let (rhoi, ti) = (rho[i], temp[i]);
+        let (rhoi, ui) = (rho[i], u[i]);
         let row = tab.row_ref(typ[i] as usize);
         let mut de_i = desph[i];
         for (j, _, rsq, pc) in within_cutoff(x[i], row, x, typ, list.neighbors(i)) {
             let wfd = kernel_fd::<K>(pc, rsq);
-            let de = pc.mimj / (rhoi * rho[j]) * pc.param * (ti - temp[j]) * wfd;
+            let de = if PRODUCT {
+                pc.mimj / (rhoi * rho[j]) * pc.param * (ui - u[j]) * wfd
+            } else {
+                let mut de = pc.mred2;
+                de *= (rhoi + rho[j]) / (rhoi * rho[j]);
+                de *= pc.param * (ui - u[j]) * wfd;
+                de
+            };
             de_i += de;
             if newton || j < nlocal {
                 desph[j] -= de;

@@ -343,83 +343,62 @@ fn nan_propagates_as_in_the_reference() {
     }
 }
 
+/// Both heat loops: conduction (E exchanged) and, with `PRODUCT`, the exchange of
+/// `sph/heatgasliquid` (the tables' `param` as K_ij, one more per-atom array as the
+/// temperatures); each conserves energy with newton on (every pair's share reaches both atoms).
 #[test]
-fn heat_conduction_equals_the_scalar_reference() {
+fn heat_loops_equal_the_scalar_reference() {
     for kernel in KERNELS {
-        let c = Cloud::random(260, kernel.0, 4, false);
-        let p = c.particles();
-        for newton in [true, false] {
-            let run = |isa: Option<Isa>| {
-                let mut de = Out::new(c.n).desph;
-                match (isa, kernel) {
-                    (None, (false, false)) => reference::heat_conduction::<Lucy<D2>, _>(&c.tab, &p, &mut de, &c.list, newton),
-                    (None, (true, false)) => reference::heat_conduction::<Lucy<D3>, _>(&c.tab, &p, &mut de, &c.list, newton),
-                    (None, (false, true)) => reference::heat_conduction::<Wendland<D2>, _>(&c.tab, &p, &mut de, &c.list, newton),
-                    (None, (true, true)) => reference::heat_conduction::<Wendland<D3>, _>(&c.tab, &p, &mut de, &c.list, newton),
-                    (Some(i), (false, false)) => heat_conduction_on::<Lucy<D2>, _>(i, &c.tab, &p, &mut de, &c.list, newton),
-                    (Some(i), (true, false)) => heat_conduction_on::<Lucy<D3>, _>(i, &c.tab, &p, &mut de, &c.list, newton),
-                    (Some(i), (false, true)) => heat_conduction_on::<Wendland<D2>, _>(i, &c.tab, &p, &mut de, &c.list, newton),
-                    (Some(i), (true, true)) => heat_conduction_on::<Wendland<D3>, _>(i, &c.tab, &p, &mut de, &c.list, newton),
+        for product in [false, true] {
+            let c = Cloud::random(260, kernel.0, if product { 8 } else { 4 }, false);
+            let p = c.particles();
+            let temp: Vec<f64> = c.visc_atom.iter().map(|a| 300.0 + 100.0 * a).collect();
+            let u = if product { &temp[..] } else { &c.esph[..] };
+            for newton in [true, false] {
+                let run = |isa: Option<Isa>| {
+                    let mut de = Out::new(c.n).desph;
+                    macro_rules! go {
+                        ($k:ty, $p:expr) => {
+                            match isa {
+                                None => reference::heat::<$k, _, $p>(&c.tab, &p, u, &mut de, &c.list, newton),
+                                Some(i) => heat_on::<$k, _, $p>(i, &c.tab, &p, u, &mut de, &c.list, newton),
+                            }
+                        };
+                    }
+                    macro_rules! form {
+                        ($k:ty) => {
+                            if product {
+                                go!($k, true)
+                            } else {
+                                go!($k, false)
+                            }
+                        };
+                    }
+                    match kernel {
+                        (false, false) => form!(Lucy<D2>),
+                        (true, false) => form!(Lucy<D3>),
+                        (false, true) => form!(Wendland<D2>),
+                        (true, true) => form!(Wendland<D3>),
+                    }
+                    de
+                };
+                let what = format!("{kernel:?} product {product} newton {newton}");
+                let want = run(None);
+                let scale = want.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                assert!(scale > 0.0);
+                let first = run(Some(Isa::all_available()[0]));
+                for isa in Isa::all_available() {
+                    let got = run(Some(isa));
+                    for (k, (a, b)) in got.iter().zip(&want).enumerate() {
+                        assert!((a - b).abs() <= 1e-13 * scale, "{what} {isa:?}: desph[{k}] {a} vs {b}");
+                    }
+                    assert_eq!(got, first);
                 }
-                de
-            };
-            let want = run(None);
-            let scale = want.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            let first = run(Some(Isa::all_available()[0]));
-            for isa in Isa::all_available() {
-                let got = run(Some(isa));
-                for (k, (a, b)) in got.iter().zip(&want).enumerate() {
-                    assert!((a - b).abs() <= 1e-13 * scale, "{kernel:?} newton {newton} {isa:?}: desph[{k}] {a} vs {b}");
+                if newton {
+                    let start: f64 = Out::new(c.n).desph.iter().sum();
+                    let total: f64 = want.iter().sum::<f64>() - start;
+                    assert!(total.abs() <= 1e-12 * scale * c.n as f64, "{what}: Σ desph changed by {total}");
                 }
-                assert_eq!(got, first);
-            }
-        }
-    }
-}
-
-/// The exchange of `sph/heatgasliquid`, with the tables' `param` as K_ij and one more per-atom
-/// array as the temperatures.
-#[test]
-fn heat_exchange_equals_the_scalar_reference() {
-    for kernel in KERNELS {
-        let c = Cloud::random(260, kernel.0, 8, false);
-        let p = c.particles();
-        let temp: Vec<f64> = c.visc_atom.iter().map(|a| 300.0 + 100.0 * a).collect();
-        for newton in [true, false] {
-            let run = |isa: Option<Isa>| {
-                let mut de = Out::new(c.n).desph;
-                macro_rules! go {
-                    ($k:ty) => {
-                        match isa {
-                            None => reference::heat_exchange::<$k, _>(&c.tab, &p, &temp, &mut de, &c.list, newton),
-                            Some(i) => heat_exchange_on::<$k, _>(i, &c.tab, &p, &temp, &mut de, &c.list, newton),
-                        }
-                    };
-                }
-                match kernel {
-                    (false, false) => go!(Lucy<D2>),
-                    (true, false) => go!(Lucy<D3>),
-                    (false, true) => go!(Wendland<D2>),
-                    (true, true) => go!(Wendland<D3>),
-                }
-                de
-            };
-            let want = run(None);
-            let scale = want.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            assert!(scale > 0.0);
-            let first = run(Some(Isa::all_available()[0]));
-            for isa in Isa::all_available() {
-                let got = run(Some(isa));
-                for (k, (a, b)) in got.iter().zip(&want).enumerate() {
-                    assert!((a - b).abs() <= 1e-13 * scale, "{kernel:?} newton {newton} {isa:?}: desph[{k}] {a} vs {b}");
-                }
-                assert_eq!(got, first);
-            }
-            // the exchange conserves energy with newton on (every pair's share reaches both atoms)
-            if newton {
-                let start: f64 = Out::new(c.n).desph.iter().sum();
-                let total: f64 = want.iter().sum::<f64>() - start;
-                assert!(total.abs() <= 1e-12 * scale * c.n as f64, "Σ desph changed by {total}");
             }
         }
     }

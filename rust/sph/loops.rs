@@ -431,7 +431,9 @@ fn inside(rsq: f64, cutsq: f64) -> bool {
 ///
 /// Vectorised ([`simd`]): [`LANES`] neighbours of atom i at a time, the cutoff a mask, Π_ij with
 /// one division (α h (c_i + c_j) Δx·Δv / ((r² + 0.01 h²)(ρ_i + ρ_j))), atom i's sums in lanes
-/// added in a fixed order at its end, and the j atoms' shares written back lane by lane in the
+/// (accumulated in the arithmetic's own lane loop: as a separate pass LLVM kept them in memory
+/// and added them one double at a time, 15 % of the loop's instructions) added in a fixed order
+/// at its end, and the j atoms' shares written back lane by lane in the
 /// neighbour list's order: the same result every run for the same list.
 #[allow(clippy::too_many_arguments)]
 pub fn monaghan<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool>(
@@ -553,12 +555,12 @@ impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool, const
                         de[l] = if keep { -0.5 * fp * dvdr } else { 0.0 };
                         wi[l] = if keep { jmass[l] * wdv } else { 0.0 };
                         wj[l] = if keep { imass * wdv } else { 0.0 };
+                        sx[l] += fx[l];
+                        sy[l] += fy[l];
+                        sz[l] += fz[l];
+                        sdrho[l] += wi[l];
+                        sde[l] += de[l];
                     }
-                    simd::add(&mut sx, &fx);
-                    simd::add(&mut sy, &fy);
-                    simd::add(&mut sz, &fz);
-                    simd::add(&mut sdrho, &wi);
-                    simd::add(&mut sde, &de);
                     // j's shares, lane by lane in list order; +0.0 (an exact no-op) where the lane
                     // is off or j is a ghost another rank owns
                     for l in 0..LANES {
@@ -713,12 +715,12 @@ impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const NEWTON: bool> Job f
                         de[l] = if keep { e } else { 0.0 };
                         wi[l] = if keep { jmass[l] * wdv } else { 0.0 };
                         wj[l] = if keep { imass * wdv } else { 0.0 };
+                        sx[l] += fx[l];
+                        sy[l] += fy[l];
+                        sz[l] += fz[l];
+                        sdrho[l] += wi[l];
+                        sde[l] += de[l];
                     }
-                    simd::add(&mut sx, &fx);
-                    simd::add(&mut sy, &fy);
-                    simd::add(&mut sz, &fz);
-                    simd::add(&mut sdrho, &wi);
-                    simd::add(&mut sde, &de);
                     for l in 0..LANES {
                         let j = js[l];
                         let w = owner[l];
@@ -848,8 +850,8 @@ impl<K: Kernel, L: NeighborList, const PRODUCT: bool, const NEWTON: bool> Job fo
                         let dens = if PRODUCT { mimj[l] * (inv_rhoi * inv_rhoj[l]) } else { mred2[l] * (inv_rhoi + inv_rhoj[l]) };
                         let q = dens * (param[l] * (ui - uj[l]) * wfd[l]);
                         de[l] = if inside(rsq[l], cutsq[l]) { q } else { 0.0 };
+                        sde[l] += de[l];
                     }
-                    simd::add(&mut sde, &de);
                     for l in 0..LANES {
                         desph[js[l]] -= if owner[l] { de[l] } else { 0.0 };
                     }
@@ -973,8 +975,8 @@ impl<D: Dim, L: NeighborList, const WENDLAND: bool, const KEEP: bool> Job for Rh
                         let w = if rsq[l] < cutsq[l] { w } else { 0.0 };
                         wi[l] = jmass[l] * w;
                         wj[l] = mi * w;
+                        srho[l] += wi[l];
                     }
-                    simd::add(&mut srho, &wi);
                     for l in 0..LANES {
                         rho[js[l]] += if receives[l] { wj[l] } else { 0.0 };
                     }

@@ -96,14 +96,6 @@ pub fn chunk<const FULL: bool>(neigh: &[i32], k: usize, nall: usize) -> ([usize;
     (js, valid)
 }
 
-/// `acc += x`, lane by lane.
-#[inline(always)]
-pub fn add(acc: &mut Lanes, x: &Lanes) {
-    for l in 0..LANES {
-        acc[l] += x[l];
-    }
-}
-
 /// The sum of the lanes, in a fixed order (pairwise), so that it is the same every run.
 #[inline(always)]
 pub fn sum(x: &Lanes) -> f64 {

@@ -16,7 +16,7 @@ mod simd;
 
 use std::marker::PhantomData;
 
-use self::simd::{Isa, Job, Lanes, LANES};
+use self::simd::{Gather, Isa, Job, Lanes, LANES};
 use super::kernel::{wendland_w0, wendland_w_sq, Dim, Kernel};
 use super::lj::lennard_jones_lrc;
 use super::tally::Tally;
@@ -377,20 +377,17 @@ impl PairLanes {
 /// Δx = x_i − x_j and r² of the chunk's lanes (+∞ in the lanes without a neighbour, which
 /// every cutoff test then drops), and the lanes' atom types.
 #[inline(always)]
-fn gather_del(
+fn gather_del<G: Gather>(
+    g: G,
     xi: [f64; 3],
     x: &[[f64; 3]],
     typ: &[i32],
     js: &[usize; LANES],
     valid: &[bool; LANES],
 ) -> ([Lanes; 3], Lanes, [usize; LANES]) {
-    let mut del = [[0.0; LANES]; 3];
+    let del = g.minus_rows(xi, x, js);
     let mut t = [0usize; LANES];
     for l in 0..LANES {
-        let xj = x[js[l]];
-        del[0][l] = xi[0] - xj[0];
-        del[1][l] = xi[1] - xj[1];
-        del[2][l] = xi[2] - xj[2];
         t[l] = typ[js[l]] as usize;
     }
     let mut rsq = [0.0; LANES];
@@ -433,8 +430,8 @@ fn inside(rsq: f64, cutsq: f64) -> bool {
 /// one division (α h (c_i + c_j) Δx·Δv / ((r² + 0.01 h²)(ρ_i + ρ_j))), atom i's sums in lanes
 /// (accumulated in the arithmetic's own lane loop: as a separate pass LLVM kept them in memory
 /// and added them one double at a time, 15 % of the loop's instructions) added in a fixed order
-/// at its end, and the j atoms' shares written back lane by lane in the
-/// neighbour list's order: the same result every run for the same list.
+/// at its end, and the j atoms' shares written back lane by lane in the neighbour list's order:
+/// the same result every run for the same list.
 #[allow(clippy::too_many_arguments)]
 pub fn monaghan<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool>(
     tab: &TypePairs,
@@ -488,7 +485,7 @@ impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool, const
     for Monaghan<'_, '_, K, T, L, V, LJ_LRC, NEWTON>
 {
     #[inline(always)]
-    fn run(self) {
+    fn run<G: Gather>(self, g: G) {
         let Monaghan { tab, visc, state, p, out, list, tally, .. } = self;
         let nlocal = p.nlocal;
         // every per-atom array cut to the atoms' count, so that one test of j per lane lets the
@@ -510,25 +507,19 @@ impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool, const
                 ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
             for_chunks!(neigh, |k, FULL| {
                 let (js, valid) = simd::chunk::<FULL>(neigh, k, nall);
-                let (del, rsq, t) = gather_del(xi, x, typ, &js, &valid);
+                let (del, rsq, t) = gather_del(g, xi, x, typ, &js, &valid);
                 with_pairs!(row, t, |pc| {
                     let alpha = if V::NONE { [0.0; LANES] } else { visc.alpha_lanes(&pc, ai, &js) };
-                    // gather j's data, lane by lane
-                    let mut g = [[0.0; LANES]; 6];
+                    // gather j's data
+                    let [dvx, dvy, dvz] = g.minus_rows(vi, v, &js);
+                    let [pj, cj] = g.rows2(state, &js);
+                    let mut rhoj = [0.0; LANES];
                     let mut owner = [false; LANES];
                     for l in 0..LANES {
                         let j = js[l];
-                        let vj = v[j];
-                        let [pj, cj] = state[j];
-                        g[0][l] = vi[0] - vj[0];
-                        g[1][l] = vi[1] - vj[1];
-                        g[2][l] = vi[2] - vj[2];
-                        g[3][l] = pj;
-                        g[4][l] = cj;
-                        g[5][l] = rho[j];
+                        rhoj[l] = rho[j];
                         owner[l] = NEWTON || j < nlocal;
                     }
-                    let [dvx, dvy, dvz, pj, cj, rhoj] = g;
 
                     let PairLanes { cutsq, h, ih, ihsq, eps_h2, mimj, jmass, lrc, .. } = pc;
                     // arithmetic, every lane at once
@@ -649,7 +640,7 @@ struct Morris<'a, 'b, K, T, L, V, const NEWTON: bool> {
 
 impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const NEWTON: bool> Job for Morris<'_, '_, K, T, L, V, NEWTON> {
     #[inline(always)]
-    fn run(self) {
+    fn run<G: Gather>(self, g: G) {
         let Morris { tab, visc, state, p, inv_rho, out, list, tally, .. } = self;
         let nlocal = p.nlocal;
         let nall = p.x.len();
@@ -671,22 +662,18 @@ impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const NEWTON: bool> Job f
                 ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
             for_chunks!(neigh, |k, FULL| {
                 let (js, valid) = simd::chunk::<FULL>(neigh, k, nall);
-                let (del, rsq, t) = gather_del(xi, x, typ, &js, &valid);
+                let (del, rsq, t) = gather_del(g, xi, x, typ, &js, &valid);
                 with_pairs!(row, t, |pc| {
                     let musum = if V::NONE { [0.0; LANES] } else { visc.mu_sum_lanes(&pc, ai, &js) };
-                    let mut g = [[0.0; LANES]; 5];
+                    let [dvx, dvy, dvz] = g.minus_rows(vi, v, &js);
+                    let (mut pj, mut inv_rhoj) = ([0.0; LANES], [0.0; LANES]);
                     let mut owner = [false; LANES];
                     for l in 0..LANES {
                         let j = js[l];
-                        let vj = v[j];
-                        g[0][l] = vi[0] - vj[0];
-                        g[1][l] = vi[1] - vj[1];
-                        g[2][l] = vi[2] - vj[2];
-                        g[3][l] = state[j][0];
-                        g[4][l] = if V::NONE { 0.0 } else { inv_rho[j] };
+                        pj[l] = state[j][0];
+                        inv_rhoj[l] = if V::NONE { 0.0 } else { inv_rho[j] };
                         owner[l] = NEWTON || j < nlocal;
                     }
-                    let [dvx, dvy, dvz, pj, inv_rhoj] = g;
                     let PairLanes { cutsq, h, ih, ihsq, mimj, jmass, .. } = pc;
                     let wfd = kernel_lanes::<K>(&h, &rsq, &ih, &ihsq);
                     let (mut fx, mut fy, mut fz, mut de, mut wi, mut wj) =
@@ -816,7 +803,7 @@ struct Heat<'a, K, L, const PRODUCT: bool, const NEWTON: bool> {
 
 impl<K: Kernel, L: NeighborList, const PRODUCT: bool, const NEWTON: bool> Job for Heat<'_, K, L, PRODUCT, NEWTON> {
     #[inline(always)]
-    fn run(self) {
+    fn run<G: Gather>(self, g: G) {
         let Heat { tab, p, u, inv_rho, desph, list, .. } = self;
         let nlocal = p.nlocal;
         let nall = p.x.len();
@@ -831,7 +818,7 @@ impl<K: Kernel, L: NeighborList, const PRODUCT: bool, const NEWTON: bool> Job fo
             let mut sde = [0.0; LANES];
             for_chunks!(neigh, |k, FULL| {
                 let (js, valid) = simd::chunk::<FULL>(neigh, k, nall);
-                let (_, rsq, t) = gather_del(xi, x, typ, &js, &valid);
+                let (_, rsq, t) = gather_del(g, xi, x, typ, &js, &valid);
                 with_pairs!(row, t, |pc| {
                     let PairLanes { cutsq, h, ih, ihsq, mred2, mimj, param, .. } = pc;
                     let (mut inv_rhoj, mut uj) = ([0.0; LANES], [0.0; LANES]);
@@ -932,7 +919,7 @@ struct RhoSum<'a, D, L, const WENDLAND: bool, const KEEP: bool> {
 
 impl<D: Dim, L: NeighborList, const WENDLAND: bool, const KEEP: bool> Job for RhoSum<'_, D, L, WENDLAND, KEEP> {
     #[inline(always)]
-    fn run(self) {
+    fn run<G: Gather>(self, g: G) {
         let RhoSum { tab, x, typ, rho, list, mask, bits, .. } = self;
         let nall = rho.len();
         let (x, typ) = (&x[..nall], &typ[..nall]);
@@ -957,7 +944,7 @@ impl<D: Dim, L: NeighborList, const WENDLAND: bool, const KEEP: bool> Job for Rh
             let mut srho = [0.0; LANES];
             for_chunks!(neigh, |k, FULL| {
                 let (js, valid) = simd::chunk::<FULL>(neigh, k, nall);
-                let (_, rsq, t) = gather_del(xi, x, typ, &js, &valid);
+                let (_, rsq, t) = gather_del(g, xi, x, typ, &js, &valid);
                 with_pairs!(row, t, |pc| {
                     let PairLanes { cutsq, ih, ihsq, jmass, .. } = pc;
                     let mut receives = [false; LANES];

@@ -1,5 +1,5 @@
-//! The instruction-set trampolines of the vectorised loops: the one module besides `ffi.rs`
-//! that holds `unsafe`, and only for this.
+//! The instruction-set trampolines of the vectorised loops and their AVX2 gathers: the one
+//! module besides `ffi.rs` that holds `unsafe`, and only for this.
 //!
 //! A function compiled with `#[target_feature(enable = ...)]` may use instructions the baseline
 //! x86-64 CPU lacks, so calling it is `unsafe` (Rust 1.85, the project's `rust-version`, has no
@@ -7,10 +7,16 @@
 //! trampoline here checks that with `is_x86_feature_detected!` (std caches the answer: one load
 //! per call, and a call is one pair compute) and then runs the job. The job's `run` is
 //! `#[inline(always)]`, so its loop is compiled into the trampoline, with the trampoline's
-//! instruction set. No intrinsics, no raw pointers: the loops themselves are safe Rust over
-//! lane arrays, which the compiler turns into vector instructions.
+//! instruction set.
+//!
+//! The loops themselves are safe Rust over lane arrays, which the compiler turns into vector
+//! instructions, except where it does that badly: gathering the neighbours' rows (x, v: three
+//! doubles per atom; P/ρ² and c: two). [`Avx2`] does those with intrinsics (each row's first
+//! two doubles in one 128-bit load, two rows per register, unpacked into lanes: 11
+//! instructions for four rows of three against LLVM's 15-odd, see doc/performance.md). Its
+//! value is the proof that the CPU has AVX2: only [`avx2`] makes one, after the check.
 
-use super::Job;
+use super::{Gather, Job, Lanes, LANES};
 
 /// Whether this CPU runs the AVX2 trampoline.
 #[inline]
@@ -25,22 +31,95 @@ pub(super) fn has_avx2() -> bool {
     }
 }
 
+/// The AVX2 gathers; a value exists only on a CPU with AVX2 and FMA (the field is private,
+/// and [`avx2`] makes the one value after checking).
+#[derive(Clone, Copy)]
+pub struct Avx2(());
+
 /// Run `job` compiled for AVX2 and FMA. Panics (before running anything) on a CPU without them.
 #[cfg(target_arch = "x86_64")]
 pub(super) fn avx2<J: Job>(job: J) {
     assert!(has_avx2(), "lammps-dmp internal error: the AVX2 loops were chosen on a CPU without AVX2 and FMA");
     // SAFETY: `avx2_body` differs from safe code only in being compiled with AVX2 and FMA
     // enabled; the CPU has both (checked just above).
-    unsafe { avx2_body(job) }
+    unsafe { avx2_body(job, Avx2(())) }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn avx2_body<J: Job>(job: J) {
-    job.run()
+unsafe fn avx2_body<J: Job>(job: J, g: Avx2) {
+    job.run(g)
 }
 
 #[cfg(not(target_arch = "x86_64"))]
 pub(super) fn avx2<J: Job>(_job: J) {
     unreachable!("lammps-dmp internal error: the AVX2 loops exist on x86-64 only")
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Gather for Avx2 {
+    #[inline(always)]
+    fn minus_rows(self, a: [f64; 3], rows: &[[f64; 3]], js: &[usize; LANES]) -> [Lanes; 3] {
+        use std::arch::x86_64::*;
+        for &j in js {
+            // (the loops have checked j against the atoms' count: this compiles to nothing)
+            assert!(j < rows.len(), "neighbour index {j} beyond the {} atoms", rows.len());
+        }
+        let mut out = [[0.0; LANES]; 3];
+        let base = rows.as_ptr().cast::<f64>();
+        // SAFETY: every js[l] < rows.len() (asserted above), so each row's three doubles at
+        // base + 3 js[l] are inside `rows`; the loads are unaligned ones; `out` has LANES
+        // doubles per coordinate, written four at a time at 0 and 4; the CPU has AVX2 (an
+        // `Avx2` exists).
+        unsafe {
+            let (ax, ay, az) = (_mm256_set1_pd(a[0]), _mm256_set1_pd(a[1]), _mm256_set1_pd(a[2]));
+            for q in 0..LANES / 4 {
+                let r = |l: usize| base.add(3 * js[4 * q + l]);
+                // [x0 y0 x2 y2] and [x1 y1 x3 y3]
+                let even = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(r(0))), _mm_loadu_pd(r(2)), 1);
+                let odd = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(r(1))), _mm_loadu_pd(r(3)), 1);
+                let xs = _mm256_unpacklo_pd(even, odd);
+                let ys = _mm256_unpackhi_pd(even, odd);
+                let zs = _mm256_set_pd(*r(3).add(2), *r(2).add(2), *r(1).add(2), *r(0).add(2));
+                _mm256_storeu_pd(out[0].as_mut_ptr().add(4 * q), _mm256_sub_pd(ax, xs));
+                _mm256_storeu_pd(out[1].as_mut_ptr().add(4 * q), _mm256_sub_pd(ay, ys));
+                _mm256_storeu_pd(out[2].as_mut_ptr().add(4 * q), _mm256_sub_pd(az, zs));
+            }
+        }
+        out
+    }
+
+    #[inline(always)]
+    fn rows2(self, rows: &[[f64; 2]], js: &[usize; LANES]) -> [Lanes; 2] {
+        use std::arch::x86_64::*;
+        for &j in js {
+            assert!(j < rows.len(), "neighbour index {j} beyond the {} atoms", rows.len());
+        }
+        let mut out = [[0.0; LANES]; 2];
+        let base = rows.as_ptr().cast::<f64>();
+        // SAFETY: as in `minus_rows`, with rows of two doubles.
+        unsafe {
+            for q in 0..LANES / 4 {
+                let r = |l: usize| base.add(2 * js[4 * q + l]);
+                let even = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(r(0))), _mm_loadu_pd(r(2)), 1);
+                let odd = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(r(1))), _mm_loadu_pd(r(3)), 1);
+                _mm256_storeu_pd(out[0].as_mut_ptr().add(4 * q), _mm256_unpacklo_pd(even, odd));
+                _mm256_storeu_pd(out[1].as_mut_ptr().add(4 * q), _mm256_unpackhi_pd(even, odd));
+            }
+        }
+        out
+    }
+}
+
+// On other architectures `Avx2` is never made; it gathers as the portable loops do.
+#[cfg(not(target_arch = "x86_64"))]
+impl Gather for Avx2 {
+    #[inline(always)]
+    fn minus_rows(self, a: [f64; 3], rows: &[[f64; 3]], js: &[usize; LANES]) -> [Lanes; 3] {
+        super::Plain.minus_rows(a, rows, js)
+    }
+    #[inline(always)]
+    fn rows2(self, rows: &[[f64; 2]], js: &[usize; LANES]) -> [Lanes; 2] {
+        super::Plain.rows2(rows, js)
+    }
 }

@@ -2,9 +2,10 @@
 //!
 //! The loops of [`super::loops`] take [`LANES`] neighbours of an atom at a time, as arrays of
 //! that many `f64` (one per neighbour), and are written as plain safe Rust over those arrays.
-//! Each loop is a [`Job`] and is compiled twice: for AVX2 + FMA (4 doubles per instruction;
-//! [`arch`] holds the one `unsafe` call this needs) and for the baseline x86-64 (SSE2, 2
-//! doubles), which is also what every other architecture gets. Which one runs is decided once,
+//! Each loop is a [`Job`] and is compiled twice: for AVX2 + FMA (4 doubles per instruction)
+//! and for the baseline x86-64 (SSE2, 2 doubles), which is also what every other architecture
+//! gets. The AVX2 build gathers the neighbours' rows with intrinsics ([`Gather`]); [`arch`]
+//! holds that and the one `unsafe` call into the AVX2 build. Which one runs is decided once,
 //! from what the CPU reports; the user configures nothing. Both compile the same Rust
 //! operations in the same order (no fused multiply-adds: Rust never contracts), so they give
 //! the same bits, and so does every machine.
@@ -61,9 +62,10 @@ pub fn best() -> Isa {
 }
 
 /// A pair loop to compile for each instruction set. `run` must be `#[inline(always)]`, so
-/// that its body is compiled into the caller chosen by [`run_on`].
+/// that its body is compiled into the caller chosen by [`run_on`]; `g` gathers the
+/// neighbours' rows with that instruction set's means.
 pub trait Job {
-    fn run(self);
+    fn run<G: Gather>(self, g: G);
 }
 
 /// Run `job` with instruction set `isa`, which must be [`Isa::available`] (else it panics
@@ -72,7 +74,44 @@ pub trait Job {
 pub fn run_on<J: Job>(isa: Isa, job: J) {
     match isa {
         Isa::Avx2 => arch::avx2(job),
-        Isa::Portable => job.run(),
+        Isa::Portable => job.run(Plain),
+    }
+}
+
+/// Gathers of the neighbours' per-atom rows into lanes. Every implementation loads the same
+/// doubles and does the same arithmetic, so the loops give the same bits with each.
+pub trait Gather: Copy {
+    /// `a − rows[js[l]]` in lane l, coordinate by coordinate.
+    fn minus_rows(self, a: [f64; 3], rows: &[[f64; 3]], js: &[usize; LANES]) -> [Lanes; 3];
+    /// `rows[js[l]]` in lane l, column by column.
+    fn rows2(self, rows: &[[f64; 2]], js: &[usize; LANES]) -> [Lanes; 2];
+}
+
+/// The gathers as plain Rust, lane by lane (the baseline, and every other architecture).
+#[derive(Clone, Copy)]
+pub struct Plain;
+
+impl Gather for Plain {
+    #[inline(always)]
+    fn minus_rows(self, a: [f64; 3], rows: &[[f64; 3]], js: &[usize; LANES]) -> [Lanes; 3] {
+        let mut out = [[0.0; LANES]; 3];
+        for l in 0..LANES {
+            let r = rows[js[l]];
+            out[0][l] = a[0] - r[0];
+            out[1][l] = a[1] - r[1];
+            out[2][l] = a[2] - r[2];
+        }
+        out
+    }
+
+    #[inline(always)]
+    fn rows2(self, rows: &[[f64; 2]], js: &[usize; LANES]) -> [Lanes; 2] {
+        let mut out = [[0.0; LANES]; 2];
+        for l in 0..LANES {
+            out[0][l] = rows[js[l]][0];
+            out[1][l] = rows[js[l]][1];
+        }
+        out
     }
 }
 

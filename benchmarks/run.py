@@ -320,13 +320,11 @@ def report(results, args, started, commit):
     variants = [r for r in results if r["base"]]
     if variants:
         L.append("\n## lammps-dmp options against the same deck without them\n")
+        L.append("Both through lammps-dmp, alternating (the deck without the option run again beside it).\n")
         L.append("| case | np | against | Pair (s) | Pair, without (s) | **Pair ratio** | Pair ratio, CPU | total ratio | total ratio, CPU |")
         L.append("| --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: |")
         for r in variants:
-            base = next((b for b in results if b["case"] == r["base"] and b["np"] == r["np"]), None)
-            if not base:
-                continue
-            d, b = r["dmp"], base["dmp"]
+            d, b = r["dmp"], r["without"]
             L.append(f"| {r['case']} | {r['np']} | {r['base']} | {fmt(d['Pair'])} | {fmt(b['Pair'])} | **{fmt(d['Pair'] / b['Pair'])}** "
                      f"| {fmt(d['cpu_Pair'] / b['cpu_Pair'])} | {fmt(d['total'] / b['total'])} | {fmt(d['cpu_total'] / b['cpu_total'])} |")
     results = ab
@@ -375,8 +373,24 @@ def main():
     except OSError:  # no git (a copy of the tree, e.g. in the Debian 13 test root)
         commit = "unknown"
     results = []
+    by_name = {c.name: c for c in cases(args.mode)}
     for case in selected:
         for np in nps:
+            if case.base:
+                # an option against its base deck: both through lammps-dmp, alternating, so that
+                # the host's drift between cases does not enter the ratio
+                runs = {"dmp": [], "without": []}
+                pair = [("dmp", case), ("without", by_name[case.base])]
+                for k in range(args.runs):
+                    for key, c in (pair if k % 2 == 0 else pair[::-1]):
+                        runs[key].append(run_once(c, "dmp", np, work))
+                s = summarize(case, np, {"dmp": runs["dmp"]})
+                s["without"] = {k: median(runs["without"], k) for k in KEYS}
+                s["raw"] = runs
+                results.append(s)
+                print(f"{case.name:22s} np={np}  Pair {s['without']['Pair']:.3f} -> {s['dmp']['Pair']:.3f} s "
+                      f"(x{s['dmp']['Pair'] / s['without']['Pair']:.3f}) against {case.base}", flush=True)
+                continue
             runs = {b: [] for b in case.binaries}
             for k in range(args.runs):
                 order = list(case.binaries) if k % 2 == 0 else list(case.binaries)[::-1]
@@ -385,10 +399,6 @@ def main():
             s = summarize(case, np, runs)
             s["raw"] = runs
             results.append(s)
-            if case.base:
-                print(f"{case.name:22s} np={np}  Pair {s['dmp']['Pair']:.3f} s (CPU {s['dmp']['cpu_Pair']:.3f} s), "
-                      f"lammps-dmp only", flush=True)
-                continue
             print(f"{case.name:22s} np={np}  Pair {s['upstream']['Pair']:.3f} -> {s['dmp']['Pair']:.3f} s "
                   f"(x{s['ratio']['Pair']:.3f}, CPU x{s['ratio']['cpu_Pair']:.3f})  total {s['upstream']['total']:.3f} "
                   f"-> {s['dmp']['total']:.3f} s (x{s['ratio']['total']:.3f}, CPU x{s['ratio']['cpu_total']:.3f})  "

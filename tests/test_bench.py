@@ -27,9 +27,12 @@ class BenchmarkScript(unittest.TestCase):
             res = json.load(fh)
         names = [r["case"] for r in res["results"]]
         self.assertEqual(names, ["water_collapse", "box 1e4", "box 1e4 arrhenius"])
-        variant = res["results"][2]  # lammps-dmp only (upstream has no viscosity command)
-        self.assertEqual((variant["base"], list(variant["raw"])), ("box 1e4", ["dmp"]))
+        # lammps-dmp only (upstream has no viscosity command), alternating with its base deck
+        variant = res["results"][2]
+        self.assertEqual((variant["base"], list(variant["raw"])), ("box 1e4", ["dmp", "without"]))
+        self.assertEqual([len(variant["raw"][k]) for k in ("dmp", "without")], [1, 1])
         self.assertGreater(variant["dmp"]["cpu_Pair"], 0.0)
+        self.assertGreater(variant["without"]["cpu_Pair"], 0.0)
         for r in res["results"][:2]:
             for b in ("upstream", "dmp"):
                 self.assertEqual(r[b]["runs"], 1)

@@ -13,8 +13,9 @@
 //! instructions, except where it does that badly: gathering the neighbours' rows (x, v: three
 //! doubles per atom; P/ρ² and c: two). [`Avx2`] does those with intrinsics (each row's first
 //! two doubles in one 128-bit load, two rows per register, unpacked into lanes: 11
-//! instructions for four rows of three against LLVM's 15-odd, see doc/performance.md). Its
-//! value is the proof that the CPU has AVX2: only [`avx2`] makes one, after the check.
+//! instructions for four rows of three; doc/performance.md has what that saved against the
+//! compiler's lane-by-lane code). Its value is the proof that the CPU has AVX2: only [`avx2`]
+//! makes one, after the check.
 
 use super::{Gather, Job, Lanes, LANES};
 
@@ -62,7 +63,8 @@ impl Gather for Avx2 {
     fn minus_rows(self, a: [f64; 3], rows: &[[f64; 3]], js: &[usize; LANES]) -> [Lanes; 3] {
         use std::arch::x86_64::*;
         for &j in js {
-            // (the loops have checked j against the atoms' count: this compiles to nothing)
+            // (the loops check j against the atoms' count first; where the compiler sees that,
+            // this test costs nothing)
             assert!(j < rows.len(), "neighbour index {j} beyond the {} atoms", rows.len());
         }
         let mut out = [[0.0; LANES]; 3];

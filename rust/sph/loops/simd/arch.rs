@@ -17,7 +17,9 @@
 //! compiler's lane-by-lane code). Its value is the proof that the CPU has AVX2: only [`avx2`]
 //! makes one, after the check.
 
-use super::{Gather, Job, Lanes, LANES};
+use super::Job;
+#[cfg(target_arch = "x86_64")]
+use super::{Gather, Lanes, LANES};
 
 /// Whether this CPU runs the AVX2 trampoline.
 #[inline]
@@ -34,6 +36,7 @@ pub(super) fn has_avx2() -> bool {
 
 /// The AVX2 gathers; a value exists only on a CPU with AVX2 and FMA (the field is private,
 /// and [`avx2`] makes the one value after checking).
+#[cfg(target_arch = "x86_64")]
 #[derive(Clone, Copy)]
 pub struct Avx2(());
 
@@ -110,18 +113,5 @@ impl Gather for Avx2 {
             }
         }
         out
-    }
-}
-
-// On other architectures `Avx2` is never made; it gathers as the portable loops do.
-#[cfg(not(target_arch = "x86_64"))]
-impl Gather for Avx2 {
-    #[inline(always)]
-    fn minus_rows(self, a: [f64; 3], rows: &[[f64; 3]], js: &[usize; LANES]) -> [Lanes; 3] {
-        super::Plain.minus_rows(a, rows, js)
-    }
-    #[inline(always)]
-    fn rows2(self, rows: &[[f64; 2]], js: &[usize; LANES]) -> [Lanes; 2] {
-        super::Plain.rows2(rows, js)
     }
 }

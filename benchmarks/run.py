@@ -376,29 +376,24 @@ def main():
     by_name = {c.name: c for c in cases(args.mode)}
     for case in selected:
         for np in nps:
+            # each binary on the case, or an option (lammps-dmp only) against its base deck run
+            # again beside it: alternating, so that the host's drift does not enter the ratio
             if case.base:
-                # an option against its base deck: both through lammps-dmp, alternating, so that
-                # the host's drift between cases does not enter the ratio
-                runs = {"dmp": [], "without": []}
-                pair = [("dmp", case), ("without", by_name[case.base])]
-                for k in range(args.runs):
-                    for key, c in (pair if k % 2 == 0 else pair[::-1]):
-                        runs[key].append(run_once(c, "dmp", np, work))
-                s = summarize(case, np, {"dmp": runs["dmp"]})
+                arms = [("dmp", case, "dmp"), ("without", by_name[case.base], "dmp")]
+            else:
+                arms = [(b, case, b) for b in case.binaries]
+            runs = {key: [] for key, _, _ in arms}
+            for k in range(args.runs):
+                for key, c, b in (arms if k % 2 == 0 else arms[::-1]):
+                    runs[key].append(run_once(c, b, np, work))
+            s = summarize(case, np, {b: runs[b] for b in case.binaries})
+            s["raw"] = runs
+            results.append(s)
+            if case.base:
                 s["without"] = {k: median(runs["without"], k) for k in KEYS}
-                s["raw"] = runs
-                results.append(s)
                 print(f"{case.name:22s} np={np}  Pair {s['without']['Pair']:.3f} -> {s['dmp']['Pair']:.3f} s "
                       f"(x{s['dmp']['Pair'] / s['without']['Pair']:.3f}) against {case.base}", flush=True)
                 continue
-            runs = {b: [] for b in case.binaries}
-            for k in range(args.runs):
-                order = list(case.binaries) if k % 2 == 0 else list(case.binaries)[::-1]
-                for b in order:
-                    runs[b].append(run_once(case, b, np, work))
-            s = summarize(case, np, runs)
-            s["raw"] = runs
-            results.append(s)
             print(f"{case.name:22s} np={np}  Pair {s['upstream']['Pair']:.3f} -> {s['dmp']['Pair']:.3f} s "
                   f"(x{s['ratio']['Pair']:.3f}, CPU x{s['ratio']['cpu_Pair']:.3f})  total {s['upstream']['total']:.3f} "
                   f"-> {s['dmp']['total']:.3f} s (x{s['ratio']['total']:.3f}, CPU x{s['ratio']['cpu_total']:.3f})  "

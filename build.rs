@@ -64,7 +64,7 @@ fn lammps_version(src: &Path) -> u32 {
 }
 
 /// The LAMMPS versions cpp-shim/lammps_compat.h was tested with (keep the two lists equal).
-const TESTED_VERSIONS: [u32; 2] = [20210929, 20250204];
+const TESTED_VERSIONS: [u32; 3] = [20210929, 20250204, 20260704];
 
 fn mpi_include_dirs() -> Vec<PathBuf> {
     let out = Command::new("mpicxx").arg("--showme:incdirs").output();

@@ -2,6 +2,7 @@
 #include "bond_kv.h"
 
 #include "dmp_shim.h"
+#include "lammps_compat.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -181,7 +182,7 @@ double BondKV::single(int btype, double rsq, int i, int j, double &fforce)
       del[k] = x[i][k] - x[j][k];
       dv[k] = v[i][k] - v[j][k];
     }
-    domain->minimum_image(del);
+    compat::minimum_image(domain, FLERR, del);
   }
   double e = 0.0;
   fforce = 0.0;

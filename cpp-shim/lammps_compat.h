@@ -7,6 +7,7 @@
 // (tested) versions, one entry each:
 //   20210929  LAMMPS 29 Sep 2021 (Debian 12 bookworm, lammps 20220106.git7586adbb6a+ds1-2)
 //   20250204  LAMMPS 4 Feb 2025  (Debian 13 trixie, lammps 20250204+dfsg.1-2)
+//   20260704  LAMMPS 4 Jul 2026  (Debian testing forky, lammps 20260704+dfsg-2)
 // The 17 Feb 2022 feature release changed the APIs below (neighbour requests, communication
 // calls named by overload, AtomVec field lists as string vectors, property_atom's argument);
 // DMP_LAMMPS_2022_API marks the side of that change a version is on. A new version: add its
@@ -16,6 +17,7 @@
 
 #include "atom_vec.h"
 #include "comm.h"
+#include "domain.h"
 #include "neighbor.h"
 #include "pair.h"
 
@@ -105,6 +107,19 @@ inline const char *c_str(PropertyName name) { return name.c_str(); }
 typedef char *PropertyName;
 inline const char *c_str(PropertyName name) { return name; }
 #endif
+
+// ---- Domain::minimum_image: since (at the latest) 4 Jul 2026 it takes the caller's file and
+// line (FLERR) to name them in its error; 4 Feb 2025 and before take the vector alone
+inline void minimum_image(LAMMPS_NS::Domain *domain, const char *file, int line, double *delta)
+{
+#if DMP_LAMMPS_VERSION >= 20260704
+  domain->minimum_image(file, line, delta);
+#else
+  (void) file;
+  (void) line;
+  domain->minimum_image(delta);
+#endif
+}
 
 }    // namespace compat
 }    // namespace dmp

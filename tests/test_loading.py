@@ -426,7 +426,13 @@ for what, obj in [("int", 12345), ("str", "lmp"), ("none", None), ("pointer", ct
         res[what] = None
     except TypeError as e:
         res[what] = str(e)
+plain = lammps.lammps(cmdargs=["-log", "none", "-screen", "none"])
+res["version"] = plain.version()
+plain.close()
 for cls in ("PyLammps", "IPyLammps"):
+    if not hasattr(lammps, cls):
+        res[cls] = "absent"
+        continue
     L = getattr(lammps, cls)(cmdargs=["-log", "none", "-screen", "none"])
     res[cls] = [lammps_dmp.load(L) > 0, L.lmp.has_style("pair", "sph/taitwater")]
     L.close()
@@ -436,8 +442,11 @@ print(json.dumps(res))
             self.assertIsNotNone(out[what], what)
             self.assertIn("lammps_dmp.load expects a lammps.lammps instance (or a lammps.PyLammps or "
                           "lammps.IPyLammps, whose .lmp is used), got", out[what])
-        self.assertEqual(out["PyLammps"], [True, True])
-        self.assertEqual(out["IPyLammps"], [True, True])
+        # LAMMPS' python module of 4 Jul 2026 (Debian testing) no longer has PyLammps and
+        # IPyLammps (doc/differences.md); up to 4 Feb 2025 both wrap a lammps.lammps
+        want = "absent" if out["version"] >= 20260704 else [True, True]
+        self.assertEqual(out["PyLammps"], want, out)
+        self.assertEqual(out["IPyLammps"], want, out)
 
     def test_an_error_with_screen_none_reaches_stderr(self):
         for line, expect in (("pair_style sph/taitwater extra",

@@ -53,7 +53,12 @@ fi
 suite=${1:?usage: debian-root.sh SUITE [ROOT]}
 root=${2:-${DMP_ROOTS:-/var/cache/lammps-dmp/roots}/$suite}
 stamp="$root/.dmp-root"
-want="$suite $RECIPE"
+# Debian testing (forky, the coming Debian 14; also named as "testing" or "sid"): its root is
+# made with sid's debootstrap script and told to accept an expired Release (see below)
+case $suite in
+  forky|testing|sid) testing=1; want="$suite $RECIPE +sid-script +no-valid-until" ;;
+  *) testing=0; want="$suite $RECIPE" ;;
+esac
 
 fresh() {
   [ -f "$stamp" ] && [ "$(head -n1 "$stamp")" = "$want" ] \
@@ -68,15 +73,32 @@ echo "debian-root: making a Debian $suite root in $root" >&2
 rm -rf "$root.tmp"
 mkdir -p "$(dirname "$root")"
 t0=$(date +%s)
-debootstrap --variant=minbase "$suite" "$root.tmp" "$MIRROR" >"$root.log" 2>&1 \
-  || { tail -n 20 "$root.log" >&2; die "debootstrap $suite failed (log: $root.log)"; }
+# A suite newer than the host's debootstrap (bookworm's has no script named forky) is made with
+# the script of sid, which testing follows.
+script=()
+[ -e "/usr/share/debootstrap/scripts/$suite" ] || script=(/usr/share/debootstrap/scripts/sid)
+# A network hiccup should not cost a CI run: each network step is tried twice, and a second
+# failure ends the run (exit 2), never a silent skip.
+: >"$root.log"
+twice() {
+  "$@" >>"$root.log" 2>&1 && return 0
+  echo "debian-root: '$1' failed once; trying again in 10 s" | tee -a "$root.log" >&2
+  sleep 10
+  "$@" >>"$root.log" 2>&1
+}
+strap() { rm -rf "$root.tmp"; debootstrap --variant=minbase "$suite" "$root.tmp" "$MIRROR" "${script[@]}"; }
+twice strap || { tail -n 20 "$root.log" >&2; die "debootstrap $suite failed (log: $root.log)"; }
+# testing's Release file may be past its Valid-Until on the mirror (forky's was by 44 days on
+# 2026-12-20); a stable release's is refreshed, so only testing gets this setting.
+if [ "$testing" = 1 ]; then
+  echo 'Acquire::Check-Valid-Until "false";' >"$root.tmp/etc/apt/apt.conf.d/99dmp-valid-until"
+fi
 # crates.io is reached through the certificate authorities the host trusts locally
 if ls /usr/local/share/ca-certificates/*.crt >/dev/null 2>&1; then
   mkdir -p "$root.tmp/usr/local/share/ca-certificates"
   cp /usr/local/share/ca-certificates/*.crt "$root.tmp/usr/local/share/ca-certificates/"
 fi
-run_in "$root.tmp" sh -c 'apt-get update -qq && apt-get install -y -qq --no-install-recommends ca-certificates cargo rustc g++ && update-ca-certificates' \
-  >>"$root.log" 2>&1 || { tail -n 20 "$root.log" >&2; die "installing the toolchain in the $suite root failed (log: $root.log)"; }
+twice run_in "$root.tmp" sh -c 'apt-get update -qq && apt-get install -y -qq --no-install-recommends ca-certificates cargo rustc g++ && update-ca-certificates' || { tail -n 20 "$root.log" >&2; die "installing the toolchain in the $suite root failed (log: $root.log)"; }
 printf '%s\nmade %s in %s s\n' "$want" "$(date -u +%FT%TZ)" "$(( $(date +%s) - t0 ))" > "$root.tmp/.dmp-root"
 rm -rf "$root"
 mv "$root.tmp" "$root"

@@ -22,19 +22,34 @@ if [ -f "$tree/.complete" ]; then echo "$tree"; exit 0; fi
 
 mkdir -p "$cache/apt/lists/partial" "$cache/apt/cache/archives/partial" "$cache/dl"
 # the suites that may hold the installed version's source: this system's release first, then
-# the releases lammps-dmp supports (apt picks the exact version from whichever has it)
+# the releases lammps-dmp supports (apt picks the exact version from whichever has it). Debian
+# testing (forky) has no -updates suite, and the mirror's forky Release may be past its
+# Valid-Until (by 44 days on 2026-12-20): its stanza alone does not check that date.
 codename=$(. /etc/os-release 2>/dev/null && echo "${VERSION_CODENAME:-}") || codename=""
-suites=""
-for s in $codename bookworm trixie; do
-  case " $suites " in *" $s "*) ;; *) suites="$suites $s $s-updates" ;; esac
+suites="" testing=""
+for s in $codename bookworm trixie forky; do
+  case " $suites $testing " in *" $s "*) continue ;; esac
+  case $s in
+    forky|sid) testing="$testing $s" ;;
+    *) suites="$suites $s $s-updates" ;;
+  esac
 done
+mirror=${DMP_DEBIAN_MIRROR:-http://deb.debian.org/debian}
 cat > "$cache/apt/deb-src.sources" <<SRC
 Types: deb-src
-URIs: ${DMP_DEBIAN_MIRROR:-http://deb.debian.org/debian}
+URIs: $mirror
 Suites:$suites
 Components: main
 Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
+
+Types: deb-src
+URIs: $mirror
+Suites:$testing
+Components: main
+Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
+Check-Valid-Until: no
 SRC
+suites="$suites$testing"
 opts=(-o "Dir::Etc::SourceList=$cache/apt/deb-src.sources" -o Dir::Etc::SourceParts=/dev/null
       -o "Dir::State::Lists=$cache/apt/lists" -o "Dir::Cache=$cache/apt/cache"
       -o APT::Sandbox::User=root -qq)
@@ -46,8 +61,16 @@ if ! ls "$cache"/dl/lammps_"$up_ver".orig.tar.* >/dev/null 2>&1; then
     || die "no Debian source package for lammps=$src_ver in the suites$suites: lammps-dmp needs a lammps version whose source Debian still serves"
 fi
 orig=$(ls "$cache"/dl/lammps_"$up_ver".orig.tar.* | head -n1)
+# Debian's orig tarballs had a top-level folder (lammps-<ver>/src/...) up to 2025; 20260704's
+# has none (src/... at its root): find src/pair.h and take what leads to it as the prefix
+# (tar reads gzip or xz by itself)
+pair_h=$( (tar -tf "$orig" 2>/dev/null || true) | grep -m1 -E '^([^/]+/)?src/pair\.h$' || true)
+[ -n "$pair_h" ] || die "$orig has no src/pair.h (at its root or under one folder)"
+prefix=${pair_h%src/pair.h}
+strip=0
+[ -z "$prefix" ] || strip=1
 rm -rf "$tree.tmp" && mkdir -p "$tree.tmp"
-tar -xf "$orig" -C "$tree.tmp" --strip-components=1 --wildcards '*/src/*' '*/examples/PACKAGES/sph/*' >&2
+tar -xf "$orig" -C "$tree.tmp" --strip-components=$strip --wildcards "${prefix}src/*" "${prefix}examples/PACKAGES/sph/*" >&2
 [ -f "$tree.tmp/src/pair.h" ] || die "source package of lammps=$src_ver has no src/pair.h"
 touch "$tree.tmp/.complete"
 rm -rf "$tree" && mv "$tree.tmp" "$tree"

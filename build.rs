@@ -92,16 +92,35 @@ fn main() {
         fail("liblammps.so not found: apt-get install lammps liblammps-dev");
     }
 
-    // 1. the C header of rust/ffi.rs, committed as cpp-shim/dmp_core.h (rewritten only when the
-    //    ABI changed; the test suite fails if the committed copy is stale)
+    // 1. the C header of rust/ffi.rs, generated into OUT_DIR and committed as
+    //    cpp-shim/dmp_core.h, which the shim compiles against. The build never writes into the
+    //    source tree by itself: when the committed copy differs from the generated one it stops
+    //    (a stale header is a silent ABI mismatch), and tools/regen-header.sh, which sets
+    //    DMP_WRITE_HEADER=1, writes the generated copy over it.
+    println!("cargo:rerun-if-env-changed=DMP_WRITE_HEADER");
     let cfg =
         cbindgen::Config::from_file(manifest.join("cbindgen.toml")).unwrap_or_else(|e| fail(&format!("cbindgen.toml: {e}")));
+    let generated = PathBuf::from(env::var("OUT_DIR").unwrap()).join("dmp_core.h");
     ABI_SOURCES
         .iter()
         .fold(cbindgen::Builder::new().with_config(cfg), |b, f| b.with_src(manifest.join(f)))
         .generate()
         .unwrap_or_else(|e| fail(&format!("cbindgen: {e}")))
-        .write_to_file(manifest.join("cpp-shim/dmp_core.h"));
+        .write_to_file(&generated);
+    let committed = manifest.join("cpp-shim/dmp_core.h");
+    let read = |p: &Path| std::fs::read(p).ok();
+    if read(&generated) != read(&committed) {
+        if env::var_os("DMP_WRITE_HEADER").is_some_and(|v| v == "1") {
+            std::fs::copy(&generated, &committed)
+                .unwrap_or_else(|e| fail(&format!("cannot write {}: {e}", committed.display())));
+        } else {
+            fail(&format!(
+                "cpp-shim/dmp_core.h is not the header cbindgen generates from {ABI_SOURCES:?} ({}): \
+                 run tools/regen-header.sh and commit the header",
+                generated.display()
+            ));
+        }
+    }
 
     // 2. the C++ shim
     let tree = lammps_tree(&manifest);

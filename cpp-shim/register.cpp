@@ -262,10 +262,21 @@ template <class Fn = MemberFn> Fn next_definition(const char *symbol, const char
 // Input::file() (which `include` also runs) must not re-register what `plugin unload` removed
 static bool create_interposed = false;
 
+// Under the preload (bin/lmp-dmp) with -screen none, rank 0's ERROR lines still reach stderr,
+// the rest of the screen output stays dropped (doc/lmp-dmp.md); Python's load() does the same
+static void screenless_errors_to_stderr(LAMMPS *lmp)
+{
+  if (lmp->comm && lmp->comm->me == 0) errors_to_stderr(lmp);
+}
+
 extern "C" void dmp_shim_input_file(void *input)
 {
   static MemberFn next = next_definition("_ZN9LAMMPS_NS5Input4fileEv", "Input::file()");
-  if (!create_interposed) register_styles(InputPeek::lmp_of(static_cast<Input *>(input)));
+  if (!create_interposed) {
+    LAMMPS *lmp = InputPeek::lmp_of(static_cast<Input *>(input));
+    screenless_errors_to_stderr(lmp);
+    register_styles(lmp);
+  }
   next(input);
 }
 
@@ -276,6 +287,7 @@ extern "C" void dmp_shim_lammps_create(void *lmp)
   next(lmp);
   // fresh registries: what `plugin load` entered before is gone
   forget_plugins(static_cast<LAMMPS *>(lmp));
+  screenless_errors_to_stderr(static_cast<LAMMPS *>(lmp));
   register_styles(static_cast<LAMMPS *>(lmp));
 }
 

@@ -98,6 +98,10 @@ class DebianPackage(unittest.TestCase):
     def test_package_metadata(self):
         with open(os.path.join(ROOT, "Cargo.toml")) as fh:
             version = [l.split('"')[1] for l in fh if l.startswith("version")][0]
+        # the Debian release is in the version: +deb12 (bookworm), +deb13 (trixie), +deb14 (forky)
+        with open("/etc/os-release") as fh:
+            codename = [l.strip().split("=")[1] for l in fh if l.startswith("VERSION_CODENAME=")][0]
+        version += "+deb" + {"bookworm": "12", "trixie": "13", "forky": "14"}[codename]
         self.assertEqual(os.path.basename(self.deb), "lammps-dmp_%s_amd64.deb" % version)
         self.assertEqual(os.path.dirname(self.deb), os.path.join(ROOT, "target", "deb"))
         field = lambda f: sh(["dpkg-deb", "-f", self.deb, f]).stdout.strip()

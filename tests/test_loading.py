@@ -122,6 +122,26 @@ class PreloadWrapper(Checks):
         self.assertFails(r, "pair_style sph/taitwater: pair_style expects 0 or 2 arguments")
         self.assertEqual(r.rc, stock.rc)
 
+    def test_an_error_with_screen_none_reaches_stderr(self):
+        # with the screen off the stock lmp ends silently (the message only in a log, if any);
+        # under lmp-dmp rank 0's ERROR line still reaches stderr, once with 2 ranks, and the rest
+        # of the screen output stays dropped
+        for line, expect in (("pair_style sph/taitwater 1",
+                              "ERROR: pair_style sph/taitwater: pair_style expects 0 or 2 arguments"),
+                             ("no_such_command 1", "ERROR: Unknown command: no_such_command 1")):
+            for np in (1, 2):
+                with self.subTest(line=line, np=np):
+                    bad = DECK.replace("pair_style sph/taitwater", line)
+                    r = run(bad, np=np, args=["-screen", "none", "-log", "none"])
+                    self.assertNotEqual(r.rc, 0, r.output[-2000:])
+                    self.assertEqual(r.stderr.count(expect), 1, r.stderr[-2000:])
+                    self.assertNotIn("LAMMPS (", r.output)
+                    self.assertNotIn("WARNING", r.output)
+                    self.assertEqual(r.stdout, "")
+        stock = run("units lj\nno_such_command 1\n", binary="stock", args=["-screen", "none", "-log", "none"])
+        self.assertNotEqual(stock.rc, 0)
+        self.assertNotIn("no_such_command", stock.output)
+
     def test_help(self):
         # -h prints the help and exits before any input is read, so it lists the styles compiled
         # into the binary only, like the stock lmp; check that it runs and exits 0 like stock

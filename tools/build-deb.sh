@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Build the Debian package of lammps-dmp: target/deb/lammps-dmp_<version>_<arch>.deb
+# Build the Debian package of lammps-dmp: target/deb/lammps-dmp_<version>+deb<N>_<arch>.deb
+# (N: the Debian release it is built on, 12, 13, or 14 for testing)
 #
 #   tools/build-deb.sh            (builds the plugin first: cargo build --release)
-#   apt install ./target/deb/lammps-dmp_<version>_amd64.deb
+#   apt install ./target/deb/lammps-dmp_<version>+deb<N>_amd64.deb
 #
 # What goes where (Debian's lammps has no plugin folder of its own; LAMMPS versions with
 # LAMMPS_PLUGIN_PATH auto-load any *plugin.so in the folders it names, and this one follows
@@ -35,6 +36,20 @@ plugin=target/release/libdmpplugin.so
 
 version=$(sed -n 's/^version *= *"\([^"]*\)".*/\1/p' Cargo.toml | head -n1)
 [ -n "$version" ] || die "no version in Cargo.toml"
+# the package's version names the Debian release it was built for (0.1.0+deb12, +deb13, and
+# +deb14 for testing, forky): each depends on its own release's exact lammps, so the packages of
+# the releases must be told apart (and they sort in release order)
+codename=$(. /etc/os-release && echo "${VERSION_CODENAME:-}")
+case $codename in
+  bookworm) release=12 ;;
+  trixie) release=13 ;;
+  forky) release=14 ;;
+  *) release=$(. /etc/os-release && echo "${VERSION_ID:-}"); release=${release%%.*} ;;
+esac
+case $release in
+  ''|*[!0-9]*) die "cannot tell the Debian release from /etc/os-release (codename '$codename')" ;;
+esac
+deb_version=$version+deb$release
 arch=$(dpkg-architecture -qDEB_HOST_ARCH)
 multiarch=$(dpkg-architecture -qDEB_HOST_MULTIARCH)
 lammps_version=$(dpkg-query -W -f='${Version}' lammps 2>/dev/null) || die "Debian package lammps is not installed"
@@ -96,7 +111,7 @@ The 'run' scripts are written for a source checkout of lammps-dmp (they build it
 The style documentation is in /usr/share/doc/lammps-dmp/doc/README.md.
 EOF
 gzip -9n -c > "$docs/changelog.gz" <<EOF
-lammps-dmp ($version) unstable; urgency=medium
+lammps-dmp ($deb_version) unstable; urgency=medium
 
   * Package built by tools/build-deb.sh from $(git rev-parse --short HEAD 2>/dev/null || echo "a source tree")
     against lammps $lammps_version.
@@ -132,7 +147,7 @@ depends="lammps (= $lammps_version), $liblammps_pkg (= $lammps_version), $depend
 installed_size=$(du -sk --exclude=DEBIAN "$stage" | cut -f1)
 cat > "$stage/DEBIAN/control" <<EOF
 Package: lammps-dmp
-Version: $version
+Version: $deb_version
 Architecture: $arch
 Maintainer: lammps-dmp developers <lammps-dmp@localhost>
 Installed-Size: $installed_size
@@ -162,6 +177,6 @@ EOF
 chmod 0755 "$stage/DEBIAN/prerm"
 (cd "$stage" && find usr -type f -print0 | sort -z | xargs -0 md5sum) > "$stage/DEBIAN/md5sums"
 
-deb=$out/lammps-dmp_${version}_${arch}.deb
+deb=$out/lammps-dmp_${deb_version}_${arch}.deb
 dpkg-deb --root-owner-group -Zxz --build "$stage" "$deb" >/dev/null
 echo "$root/$deb"

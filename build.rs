@@ -111,8 +111,7 @@ fn main() {
     let read = |p: &Path| std::fs::read(p).ok();
     if read(&generated) != read(&committed) {
         if env::var_os("DMP_WRITE_HEADER").is_some_and(|v| v == "1") {
-            std::fs::copy(&generated, &committed)
-                .unwrap_or_else(|e| fail(&format!("cannot write {}: {e}", committed.display())));
+            std::fs::copy(&generated, &committed).unwrap_or_else(|e| fail(&format!("cannot write {}: {e}", committed.display())));
         } else {
             fail(&format!(
                 "cpp-shim/dmp_core.h is not the header cbindgen generates from {ABI_SOURCES:?} ({}): \

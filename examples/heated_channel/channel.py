@@ -53,7 +53,9 @@ def analytic(y, L, tc, m, G):
     temp = lambda yy: tc + (th - tc) * (yy + L) / (2 * L)
     mu = lambda yy: C1 * np.exp(C2 / temp(yy))
     inv = 1.0 / mu(s)
-    K = G * np.trapz(s * inv, s) / np.trapz(inv, s)
+    # NumPy 2 renamed trapz to trapezoid (Debian testing's has only the new name)
+    trapezoid = getattr(np, "trapezoid", None) or np.trapz
+    K = G * trapezoid(s * inv, s) / trapezoid(inv, s)
     integrand = (K - G * s) * inv
     U = np.concatenate([[0.0], np.cumsum(0.5 * (integrand[1:] + integrand[:-1]) * np.diff(s))])
     return np.interp(y, s, U), temp(y), mu(y), U.max()

@@ -216,6 +216,13 @@ def crop_box(paths):
     return (max(box[0] - 8, 0), max(box[1] - 8, 0), box[2] + 8, box[3] + 8)
 
 
+def has_dump_image(lmp):
+    """Whether `lmp -h` lists dump style image (LAMMPS' GRAPHICS package)."""
+    out = subprocess.run([lmp, "-h"], capture_output=True, text=True, stdin=subprocess.DEVNULL).stdout
+    section = out.split("* Dump styles:", 1)[1].split("\n* ", 1)[0] if "* Dump styles:" in out else ""
+    return "image" in section.split()
+
+
 def plot(res, frames, path, title, images=None):
     try:
         import matplotlib
@@ -332,7 +339,9 @@ def main():
         var.update(dict(a.var))
         if a.check:
             var["maxsteps"] = 10
-        var["nimage"] = -1
+        # frames only where the LAMMPS binary has dump image (Debian testing's lmp of 4 Jul 2026
+        # is built without the GRAPHICS package); the plot is drawn without them
+        var["nimage"] = -1 if has_dump_image(a.lmp) else 0
         var["ndump"] = -1
         cmd = [a.lmp, "-in", "in.membrane", "-log", "log.lammps", "-screen", "none"]
         for k, v in var.items():

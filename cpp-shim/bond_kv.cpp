@@ -1,6 +1,7 @@
 // lammps-dmp: plumbing of bond_style kv; the physics is rust/bond/kv.rs.
 #include "bond_kv.h"
 
+#include "atom_vec_sph.h"
 #include "dmp_shim.h"
 
 #include "atom.h"
@@ -75,6 +76,7 @@ void BondKV::coeff(int narg, char **arg)
 
 void BondKV::init_style()
 {
+  check_read_atoms(lmp);    // the atoms of a restart or data file, before this init reads their types
   DmpError err;
   check_outcome(lmp, dmp_bond_kv_init(core, comm->ghost_velocity, &err), err);
   check_timestep();

@@ -187,6 +187,13 @@ void report_replaced(LAMMPS *lmp)
                           " with lammps-dmp's (the stock binary without lammps-dmp runs the built-in ones)\n");
 }
 
+// read_restart checks the atoms it read at once (atom_vec_sph.cpp); LAMMPS' own does the
+// reading. No style of the package: not in the tables above, not counted, not reported.
+void register_read_restart(LAMMPS *lmp)
+{
+  (*lmp->input->command_map)["read_restart"] = &create_read_restart_checked;
+}
+
 struct InputPeek : public Input {
   static LAMMPS *lmp_of(Input *in) { return static_cast<InputPeek *>(in)->lmp; }
 };
@@ -203,6 +210,7 @@ int dmp::register_styles(LAMMPS *lmp)
   // a LAMMPS with the PLUGIN package keeps its own plugin command
   if (lmp->input->command_map->find("plugin") == lmp->input->command_map->end())
     enter(lmp->input->command_map, "command", "plugin", &create_plugin_command, n);
+  register_read_restart(lmp);
   report_replaced(lmp);
   return n;
 }
@@ -231,6 +239,7 @@ extern "C" void dmp_shim_plugin_init(void *lmp_, void *handle, void *regfunc_)
   // the plugin API of this LAMMPS version has no atom styles: enter them directly (LAMMPS'
   // loader warns of each other built-in style a plugin replaces, not of these)
   register_atom_styles(lmp->atom);
+  register_read_restart(lmp);
   report_replaced(lmp);
   // ...which `plugin unload`/`plugin clear` cannot remove: upstream's plugin command dlcloses
   // the library once its last registered style is unloaded, leaving atom_style sph (and any

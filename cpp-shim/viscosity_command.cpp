@@ -75,6 +75,7 @@ class FixViscosityLaws : public Fix {
     DmpError err;
     if (!dmp_viscosity_restore(rules, atom->ntypes, buf, &err)) error->all(FLERR, err.text);
     std::string text = buf;
+    if (!text.empty() && text[0] == '#') text = text.substr(text.find('\n') + 1);    // the checksum line
     for (auto &c : text)
       if (c == '\n') c = ';';
     if (comm->me == 0 && !text.empty())

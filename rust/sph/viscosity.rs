@@ -7,106 +7,135 @@
 
 use crate::args::{parse_type_range, Args, Bound, Result, UserError};
 
-/// A viscosity law μ(T).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ViscosityModel {
-    /// `FourParameterExp A B C D` (Andrade): μ = A exp(B/T + C T + D T²)
-    Andrade { a: f64, b: f64, c: f64, d: f64 },
-    /// `Arrhenius C1 C2`: μ = C1 exp(C2/T)
-    Arrhenius { c1: f64, c2: f64 },
-    /// `SutherlandViscosityLaw C1 C2`: μ = C1 T^1.5/(T + C2)
-    Sutherland { c1: f64, c2: f64 },
-    /// `PowerLawGas B n`: μ = B Tⁿ
-    PowerLaw { b: f64, n: f64 },
-    /// `Constant A`: μ = A
-    Constant { a: f64 },
+/// One viscosity law as the `viscosity` command knows it: everything about a law is its entry
+/// in [`viscosity_laws!`] below, from which the enum [`ViscosityModel`], this table, the parser
+/// and μ(T) are made.
+pub struct Law {
+    /// the paper's name (Albano et al. 2021), as the command and messages spell it
+    pub name: &'static str,
+    /// its lower-case alias
+    pub alias: &'static str,
+    /// the parameters in command order, with the bound each must keep
+    pub params: &'static [(&'static str, Bound)],
+    /// the law with these parameter values (as many as `params`, in that order)
+    pub build: fn(&[f64]) -> ViscosityModel,
 }
 
-/// The models as the command names them: the paper's name, its lower-case alias, parameters.
-const MODELS: [(&str, &str, &[&str]); 5] = [
-    ("FourParameterExp", "andrade", &["A", "B", "C", "D"]),
-    ("Arrhenius", "arrhenius", &["C1", "C2"]),
-    ("SutherlandViscosityLaw", "sutherland", &["C1", "C2"]),
-    ("PowerLawGas", "powerlaw", &["B", "n"]),
-    ("Constant", "constant", &["A"]),
-];
+/// The laws, one entry each: `Variant { field: "Name" Bound, ... } named "PaperName" alias
+/// "alias", mu(t) = <μ at temperature t>;`. A law whose μ does not depend on T says `mu(_)`.
+/// The macro makes the enum, the table [`LAWS`] and the exhaustive matches of `mu`, `name` and
+/// `reads_temperature`; nothing else lists the laws.
+macro_rules! viscosity_laws {
+    ($(
+        $(#[$doc:meta])*
+        $variant:ident { $($field:ident : $label:literal $bound:ident),+ } named $name:literal alias $alias:literal,
+        mu($t:tt) = $mu:expr;
+    )+) => {
+        /// A viscosity law μ(T).
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub enum ViscosityModel {
+            $($(#[$doc])* $variant { $($field: f64),+ },)+
+        }
+
+        /// Every law, in the order of [`viscosity_laws!`].
+        pub const LAWS: &[Law] = &[$(Law {
+            name: $name,
+            alias: $alias,
+            params: &[$(($label, Bound::$bound)),+],
+            build: |p| {
+                let mut v = p.iter().copied();
+                ViscosityModel::$variant { $($field: v.next().unwrap_or(f64::NAN)),+ }
+            },
+        }),+];
+
+        impl ViscosityModel {
+            /// μ at temperature `t`.
+            #[inline]
+            #[allow(unused_variables)]
+            pub fn mu(&self, t: f64) -> f64 {
+                match *self {
+                    $(ViscosityModel::$variant { $($field),+ } => { viscosity_laws!(@t $t, t); $mu })+
+                }
+            }
+
+            /// The paper's name of the law.
+            pub fn name(&self) -> &'static str {
+                match self {
+                    $(ViscosityModel::$variant { .. } => $name,)+
+                }
+            }
+
+            /// Whether μ depends on T: only such laws need a temperature T = esph/cv > 0 (a law
+            /// written `mu(_)` holds for atoms of any esph and cv, e.g. an isothermal liquid at
+            /// esph = 0).
+            #[inline]
+            pub fn reads_temperature(&self) -> bool {
+                match self {
+                    $(ViscosityModel::$variant { .. } => viscosity_laws!(@reads $t),)+
+                }
+            }
+        }
+    };
+    (@t _, $x:ident) => {};
+    (@t $t:ident, $x:ident) => { let $t = $x; };
+    (@reads _) => { false };
+    (@reads $t:ident) => { true };
+}
+
+// prefactors keep μ >= 0; Sutherland's C2 >= 0 keeps T + C2 > 0 for every T > 0
+viscosity_laws! {
+    /// `FourParameterExp A B C D` (Andrade): μ = A exp(B/T + C T + D T²)
+    Andrade { a: "A" NonNegative, b: "B" Any, c: "C" Any, d: "D" Any } named "FourParameterExp" alias "andrade",
+        mu(t) = a * (b / t + c * t + d * t * t).exp();
+    /// `Arrhenius C1 C2`: μ = C1 exp(C2/T)
+    Arrhenius { c1: "C1" NonNegative, c2: "C2" Any } named "Arrhenius" alias "arrhenius",
+        mu(t) = c1 * (c2 / t).exp();
+    /// `SutherlandViscosityLaw C1 C2`: μ = C1 T^1.5/(T + C2)
+    Sutherland { c1: "C1" NonNegative, c2: "C2" NonNegative } named "SutherlandViscosityLaw" alias "sutherland",
+        mu(t) = c1 * t * t.sqrt() / (t + c2);
+    /// `PowerLawGas B n`: μ = B Tⁿ
+    PowerLaw { b: "B" NonNegative, n: "n" Any } named "PowerLawGas" alias "powerlaw",
+        mu(t) = b * t.powf(n);
+    /// `Constant A`: μ = A
+    Constant { a: "A" NonNegative } named "Constant" alias "constant",
+        mu(_) = a;
+}
 
 impl ViscosityModel {
-    /// μ at temperature `t`.
-    #[inline]
-    pub fn mu(&self, t: f64) -> f64 {
-        match *self {
-            ViscosityModel::Andrade { a, b, c, d } => a * (b / t + c * t + d * t * t).exp(),
-            ViscosityModel::Arrhenius { c1, c2 } => c1 * (c2 / t).exp(),
-            ViscosityModel::Sutherland { c1, c2 } => c1 * t * t.sqrt() / (t + c2),
-            ViscosityModel::PowerLaw { b, n } => b * t.powf(n),
-            ViscosityModel::Constant { a } => a,
-        }
-    }
-
-    /// Whether μ depends on T: only such laws need a temperature T = esph/cv > 0 (`Constant`
-    /// holds for atoms of any esph and cv, e.g. an isothermal liquid at esph = 0).
-    #[inline]
-    pub fn reads_temperature(&self) -> bool {
-        !matches!(self, ViscosityModel::Constant { .. })
-    }
-
-    /// The paper's name of the model.
-    pub fn name(&self) -> &'static str {
-        let k = match self {
-            ViscosityModel::Andrade { .. } => 0,
-            ViscosityModel::Arrhenius { .. } => 1,
-            ViscosityModel::Sutherland { .. } => 2,
-            ViscosityModel::PowerLaw { .. } => 3,
-            ViscosityModel::Constant { .. } => 4,
-        };
-        MODELS[k].0
-    }
-
-    /// The model named `words[0]` with its parameters `words[1..]` (positions in messages
-    /// count from the command's first argument).
+    /// The law named `words[0]` (its name or alias in [`LAWS`]) with its parameters
+    /// `words[1..]` (positions in messages count from the command's first argument); a name
+    /// that is no law's is an error.
     fn parse(a: &Args, words: &[&str]) -> Result<Self> {
         let name = words[0];
-        let Some(k) = MODELS.iter().position(|(n, alias, _)| *n == name || *alias == name) else {
-            let names: Vec<String> = MODELS.iter().map(|(n, alias, _)| format!("{n} ({alias})")).collect();
+        let Some(law) = LAWS.iter().find(|l| l.name == name || l.alias == name) else {
+            let names: Vec<String> = LAWS.iter().map(|l| format!("{} ({})", l.name, l.alias)).collect();
             return Err(a.error(format!("unknown model '{name}': expected one of {}, or none", names.join(", "))));
         };
-        let (full, _, params) = MODELS[k];
-        if words.len() - 1 != params.len() {
+        let labels: Vec<&str> = law.params.iter().map(|(label, _)| *label).collect();
+        let plural = if labels.len() == 1 { "" } else { "s" };
+        if words.len() - 1 != labels.len() {
             // a word that is no number is likely a misspelt keyword: name it
             if let Some(p) = words.iter().skip(1).position(|w| w.parse::<f64>().is_err()) {
                 return Err(a.error(format!(
-                    "unknown word '{}' (argument {}): {full} takes {} parameter{} ({}), optionally followed by \
+                    "unknown word '{}' (argument {}): {} takes {} parameter{plural} ({}), optionally followed by \
                      'type Irange'",
                     words[p + 1],
                     p + 2,
-                    params.len(),
-                    if params.len() == 1 { "" } else { "s" },
-                    params.join(" ")
+                    law.name,
+                    labels.len(),
+                    labels.join(" ")
                 )));
             }
             return Err(a.error(format!(
-                "{full} expects {} parameter{} ({}), got {}",
-                params.len(),
-                if params.len() == 1 { "" } else { "s" },
-                params.join(" "),
+                "{} expects {} parameter{plural} ({}), got {}",
+                law.name,
+                labels.len(),
+                labels.join(" "),
                 words.len() - 1
             )));
         }
-        // prefactors must keep μ >= 0; Sutherland's C2 >= 0 keeps T + C2 > 0 for every T > 0
-        let p = |i: usize, bound: Bound| a.real(i + 1, params[i], bound);
-        Ok(match k {
-            0 => ViscosityModel::Andrade {
-                a: p(0, Bound::NonNegative)?,
-                b: p(1, Bound::Any)?,
-                c: p(2, Bound::Any)?,
-                d: p(3, Bound::Any)?,
-            },
-            1 => ViscosityModel::Arrhenius { c1: p(0, Bound::NonNegative)?, c2: p(1, Bound::Any)? },
-            2 => ViscosityModel::Sutherland { c1: p(0, Bound::NonNegative)?, c2: p(1, Bound::NonNegative)? },
-            3 => ViscosityModel::PowerLaw { b: p(0, Bound::NonNegative)?, n: p(1, Bound::Any)? },
-            _ => ViscosityModel::Constant { a: p(0, Bound::NonNegative)? },
-        })
+        let values = law.params.iter().enumerate().map(|(i, (label, bound))| a.real(i + 1, label, *bound));
+        Ok((law.build)(&values.collect::<Result<Vec<f64>>>()?))
     }
 }
 
@@ -131,6 +160,13 @@ pub struct ViscosityRules {
 }
 
 const LABEL: &str = "viscosity";
+/// The first words of the restart text (see [`ViscosityRules::to_text`]).
+const RESTART_HEADER: &str = "# lammps-dmp viscosity laws:";
+
+/// FNV-1a, 64 bits: the checksum of the laws in a restart file (a few dozen bytes, read once).
+fn fnv1a64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ *b as u64).wrapping_mul(0x0000_0100_0000_01b3))
+}
 const SYNTAX: &str = "viscosity Model params ... [type Irange] | viscosity none [type Irange]";
 
 impl ViscosityRules {
@@ -194,18 +230,50 @@ impl ViscosityRules {
         Ok(())
     }
 
-    /// The commands that made these rules, one per line: the text a restart file stores.
+    /// The text a restart file stores: a header line with the length and an FNV-1a checksum of
+    /// the commands that made these rules, then the commands, one per line ("" for none).
     pub fn to_text(&self) -> String {
-        self.commands.join("\n")
+        if self.commands.is_empty() {
+            return String::new();
+        }
+        let body = self.commands.join("\n");
+        format!("{RESTART_HEADER} {} bytes, fnv1a64 {:016x}\n{body}", body.len(), fnv1a64(body.as_bytes()))
     }
 
-    /// Rules from [`Self::to_text`], replayed as commands (type ranges checked against `ntypes`).
+    /// Rules from [`Self::to_text`] as read from a restart file, replayed as commands (type
+    /// ranges checked against `ntypes`). A header whose length or checksum does not match, or a
+    /// line that is no valid command, is an error naming the section; text without the header
+    /// (written before it existed) is replayed as it is.
     pub fn from_text(ntypes: usize, text: &str) -> Result<Self> {
+        let damaged = |why: String| {
+            UserError(format!("{LABEL}: the restart file's viscosity laws (the section of the internal fix DMP_VISCOSITY) {why}"))
+        };
+        let body = match text.strip_prefix(RESTART_HEADER) {
+            None => text,
+            Some(rest) => {
+                let (head, body) = rest.split_once('\n').unwrap_or((rest, ""));
+                let words: Vec<&str> = head.split_whitespace().collect();
+                let (len, sum) = match words[..] {
+                    [len, "bytes,", "fnv1a64", sum] => (len.parse::<usize>().ok(), u64::from_str_radix(sum, 16).ok()),
+                    _ => (None, None),
+                };
+                let (Some(len), Some(sum)) = (len, sum) else {
+                    return Err(damaged(format!("are damaged: their header reads '{}'", head.trim())));
+                };
+                if body.len() != len || fnv1a64(body.as_bytes()) != sum {
+                    return Err(damaged(format!(
+                        "are damaged: {} bytes with checksum {:016x}, the header says {len} bytes with {sum:016x}",
+                        body.len(),
+                        fnv1a64(body.as_bytes())
+                    )));
+                }
+                body
+            }
+        };
         let mut r = ViscosityRules::new();
-        for line in text.lines().filter(|l| !l.trim().is_empty()) {
+        for line in body.lines().filter(|l| !l.trim().is_empty()) {
             let words: Vec<&str> = line.split_whitespace().collect();
-            r.command(ntypes, &words)
-                .map_err(|e| UserError(format!("{LABEL}: the laws stored in the restart file do not apply: {}", e.0)))?;
+            r.command(ntypes, &words).map_err(|e| damaged(format!("do not apply: {}", e.0)))?;
         }
         Ok(r)
     }

@@ -147,14 +147,63 @@ fn constant_law_needs_no_temperature() {
 fn rules_round_trip_through_restart_text() {
     let r = rules(&["Arrhenius 1.83e-4 1879.9", "sutherland 1.458e-6 110.4 type 2*3", "none type 3"], 4).unwrap();
     let text = r.to_text();
-    assert_eq!(text, "Arrhenius 1.83e-4 1879.9\nsutherland 1.458e-6 110.4 type 2*3\nnone type 3");
+    let body = "Arrhenius 1.83e-4 1879.9\nsutherland 1.458e-6 110.4 type 2*3\nnone type 3";
+    assert_eq!(text, format!("{RESTART_HEADER} {} bytes, fnv1a64 {:016x}\n{body}", body.len(), fnv1a64(body.as_bytes())));
     let back = ViscosityRules::from_text(4, &text).unwrap();
     assert_eq!(back, r);
     assert_eq!(back.resolve(4).unwrap(), r.resolve(4).unwrap());
+    // text written before the header existed reads as it is
+    assert_eq!(ViscosityRules::from_text(4, body).unwrap(), r);
     // `viscosity none` forgets what came before, in the text too
     let r = rules(&["Arrhenius 1 2", "none", "constant 3"], 2).unwrap();
-    assert_eq!(r.to_text(), "none\nconstant 3");
+    assert!(r.to_text().ends_with("\nnone\nconstant 3"));
+    assert_eq!(ViscosityRules::new().to_text(), "");
     // a restart into a box with fewer types names the problem
     let e = ViscosityRules::from_text(1, "constant 1 type 2").unwrap_err().0;
-    assert!(e.contains("the laws stored in the restart file do not apply"), "{e}");
+    assert!(e.contains("the restart file's viscosity laws (the section of the internal fix DMP_VISCOSITY) do not apply"), "{e}");
+}
+
+// FNV-1a 64 of "a", the published test vector
+#[test]
+fn checksum_is_fnv1a64() {
+    assert_eq!(fnv1a64(b""), 0xcbf29ce484222325);
+    assert_eq!(fnv1a64(b"a"), 0xaf63dc4c8601ec8c);
+}
+
+// every one-byte change of the stored text is an error naming the section, never other laws
+#[test]
+fn damaged_restart_text_is_an_error() {
+    let r = rules(&["Arrhenius 1.83e-4 1879.9 type 1", "sutherland 1.458e-6 110.4 type 2"], 2).unwrap();
+    let text = r.to_text().into_bytes();
+    let mut caught = 0;
+    for at in 0..text.len() {
+        for delta in [1u8, 7, 128] {
+            let mut b = text.clone();
+            b[at] = b[at].wrapping_add(delta);
+            let Ok(t) = std::str::from_utf8(&b) else { continue };
+            let e = ViscosityRules::from_text(2, t).expect_err(t).0;
+            assert!(e.starts_with("viscosity: the restart file's viscosity laws"), "{e}");
+            caught += 1;
+        }
+    }
+    assert!(caught > text.len(), "{caught}");
+    // truncated
+    let t = std::str::from_utf8(&text[..text.len() - 3]).unwrap();
+    assert!(ViscosityRules::from_text(2, t).unwrap_err().0.contains("are damaged"));
+}
+
+// the table: every law parses back from its name and alias to itself, with its parameters in order
+#[test]
+fn every_law_of_the_table_parses_to_itself() {
+    for law in LAWS {
+        let values: Vec<f64> = (1..=law.params.len()).map(|k| k as f64 * 0.5).collect();
+        let m = (law.build)(&values);
+        assert_eq!(m.name(), law.name);
+        let words: Vec<String> = values.iter().map(|v| v.to_string()).collect();
+        for name in [law.name, law.alias] {
+            assert_eq!(one(&format!("{name} {}", words.join(" "))), m);
+        }
+    }
+    let e = rules(&["Arhenius 1 2"], 1).unwrap_err().0;
+    assert!(e.contains("unknown model 'Arhenius'"), "{e}");
 }

@@ -78,7 +78,7 @@ fn main() {
     let manifest = PathBuf::from(env::var("CARGO_MANIFEST_DIR").unwrap());
     println!("cargo:rerun-if-changed=cpp-shim");
     // the C ABI: rust/ffi.rs, and the enums of the core it exports (cbindgen.toml's include)
-    const ABI_SOURCES: [&str; 3] = ["rust/ffi.rs", "rust/sph/pair.rs", "rust/integrate.rs"];
+    const ABI_SOURCES: [&str; 3] = ["rust/ffi/mod.rs", "rust/sph/pair.rs", "rust/integrate.rs"];
     for f in ABI_SOURCES {
         println!("cargo:rerun-if-changed={f}");
     }

@@ -1,6 +1,6 @@
 // lammps-dmp: shared plumbing of the C++ shim. The shim holds LAMMPS plumbing only
 // (allocation, neighbour requests, communication, error reporting); the physics is in
-// Rust behind dmp_core.h (generated from rust/ffi.rs).
+// Rust behind dmp_core.h (generated from rust/ffi/).
 #ifndef DMP_SHIM_H
 #define DMP_SHIM_H
 

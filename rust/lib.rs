@@ -8,9 +8,12 @@
 //! [`bond`] (the Kelvin–Voigt bond `kv`), [`integrate`] (the `fix sph` integrators), [`ev`]
 //! (LAMMPS' energy/virial shares, for pair and bond styles), [`args`] (argument parsing with
 //! LAMMPS-style error messages).
-//! [`ffi`] is the one thin module that holds every `extern "C"` entry and all `unsafe` but one:
+//! [`ffi`] is the one thin module (a file per family of entries) that holds every `extern "C"` entry and all `unsafe` but one:
 //! it turns LAMMPS' raw arrays into slices and results into status codes. (The other is the
-//! call of the AVX2-compiled pair loops after the CPU check, in `sph/loops/simd/arch.rs`.)
+//! call of the AVX2-compiled pair loops after the CPU check, in `sph/loops/simd/arch.rs`.) The
+//! compiler checks this: `unsafe_code` is denied here and allowed in those two modules only.
+
+#![deny(unsafe_code)]
 
 pub mod args;
 pub mod bond;
@@ -25,4 +28,5 @@ mod testing;
 #[cfg(test)]
 mod fuzz;
 
+#[allow(unsafe_code)]
 pub mod ffi;

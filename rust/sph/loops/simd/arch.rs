@@ -1,5 +1,5 @@
 //! The instruction-set trampolines of the vectorised loops and their AVX2 gathers: the one
-//! module besides `ffi.rs` that holds `unsafe`, and only for this.
+//! module besides `ffi` that holds `unsafe`, and only for this.
 //!
 //! A function compiled with `#[target_feature(enable = ...)]` may use instructions the baseline
 //! x86-64 CPU lacks, so calling it is `unsafe` (Rust 1.85, the project's `rust-version`, has no

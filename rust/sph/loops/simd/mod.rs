@@ -13,6 +13,7 @@
 //! `DMP_SIMD=portable` in the environment forces the baseline loops (for measurements; an
 //! unknown value, or `avx2` on a CPU without it, leaves the choice automatic).
 
+#[allow(unsafe_code)] // the one `unsafe` call outside ffi: see its module doc
 mod arch;
 
 use std::sync::OnceLock;

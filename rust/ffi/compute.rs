@@ -1,0 +1,83 @@
+//! The per-atom computes of the SPH state: `compute sph/rho/atom`, `sph/e/atom`, `sph/t/atom`
+//! and `compute sph/nasg/atom` (`compute sph/viscosity/atom` is with the `viscosity` command, and
+//! `compute sph/heatgasliquid/t/atom` with its pair style).
+
+use std::ffi::c_int;
+
+use super::boundary::{count, from_c, guard, slice, slice_mut, DmpError};
+use super::handles::object;
+use super::pair::DmpPair;
+use crate::args::UserError;
+use crate::integrate::{self, AtomQuantity};
+
+/// Per-atom quantity `which` (a `DmpAtomQuantity`) of `compute sph/rho/atom`, `sph/e/atom`,
+/// `sph/t/atom` for the `nlocal` owned atoms into `out`; 0 outside the group `groupbit`.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_compute_sph_atom(
+    which: c_int,
+    nlocal: c_int,
+    mask: *const c_int,
+    groupbit: c_int,
+    rho: *const f64,
+    esph: *const f64,
+    cv: *const f64,
+    out: *mut f64,
+    err: *mut DmpError,
+) -> bool {
+    unsafe {
+        guard(err, || {
+            let n = count(nlocal);
+            let q: AtomQuantity = from_c(which)?;
+            let (rho, esph, cv) = (slice(rho, n), slice(esph, n), slice(cv, n));
+            let missing = |s: &[f64]| n > 0 && s.is_empty();
+            let absent = match q {
+                AtomQuantity::Density => missing(rho),
+                AtomQuantity::Energy => missing(esph),
+                AtomQuantity::Temperature => missing(esph) || missing(cv),
+            };
+            if absent {
+                return Err(UserError("lammps-dmp: the atom style lacks the SPH per-atom arrays".into()));
+            }
+            integrate::atom_quantity(q, slice(mask, n), groupbit, rho, esph, cv, slice_mut(out, n));
+            Ok(())
+        })
+    }
+}
+
+/// `compute sph/nasg/atom`: pressure and NASG temperature of the `nlocal` owned atoms, written
+/// to `out` (nlocal × 2, row-major), with the coefficients of the `sph/nasgliquid` instance `p`;
+/// 0 outside the group `groupbit`. `mass`: per-type masses, ntypes + 1 entries.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_compute_nasg_atom(
+    p: *mut DmpPair,
+    nlocal: c_int,
+    mask: *const c_int,
+    groupbit: c_int,
+    type_: *const c_int,
+    rho: *const f64,
+    esph: *const f64,
+    mass: *const f64,
+    ntypes: c_int,
+    out: *mut f64,
+    err: *mut DmpError,
+) -> bool {
+    unsafe {
+        guard(err, || {
+            let pair = object(p)?;
+            let n = count(nlocal);
+            let (rho, esph) = (slice(rho, n), slice(esph, n));
+            if n > 0 && (rho.is_empty() || esph.is_empty()) {
+                return Err(UserError("lammps-dmp: the atom style lacks the SPH per-atom arrays".into()));
+            }
+            let mass = slice(mass, count(ntypes) + 1);
+            let out = slice_mut(out as *mut [f64; 2], n);
+            pair.nasg_atom_values(slice(mask, n), groupbit, slice(type_, n), rho, esph, mass, out)
+        })
+    }
+}

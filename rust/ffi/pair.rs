@@ -1,0 +1,264 @@
+//! The SPH pair styles: one handle type for every kind of the registry.
+
+use std::ffi::{c_char, c_int, CString};
+
+use super::boundary::{
+    count, entry, from_c, guard, slice, slice_mut, try_mut, try_ref, vec3, vec3_mut, warning_outcome, words, DmpError,
+};
+use super::handles::{create, handle, object, release};
+use super::views::{cutsq_of, particles, raw_list, virial_request, DmpAtoms, DmpNeighList, DmpVirial};
+use super::viscosity::DmpViscosity;
+use crate::args::UserError;
+use crate::sph::pair::{PairKind, SphPair};
+use crate::sph::Rates;
+
+/// An SPH pair style instance, owned by its C++ `Pair`, with its "pair_style <name>" label.
+pub struct DmpPair(SphPair, CString);
+handle!(DmpPair, SphPair, "pair style");
+
+/// Create a pair style of kind `kind` (a `DmpPairKind`); null for a value that is none.
+#[no_mangle]
+pub extern "C" fn dmp_pair_new(kind: c_int) -> *mut DmpPair {
+    create(|| {
+        let kind = from_c::<PairKind>(kind)?;
+        let label = CString::new(format!("pair_style {}", kind.name())).expect("style names have no NUL");
+        Ok(DmpPair(SphPair::new(kind), label))
+    })
+}
+
+/// "pair_style <name>" of the pair style, for the shim's messages: valid while the handle
+/// lives; null for a null handle.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_label(p: *const DmpPair) -> *const c_char {
+    unsafe { p.as_ref() }.map_or(std::ptr::null(), |h| h.1.as_ptr())
+}
+
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_free(p: *mut DmpPair) {
+    unsafe { release(p) }
+}
+
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_settings(p: *mut DmpPair, narg: c_int, arg: *const *const c_char, err: *mut DmpError) -> bool {
+    unsafe { guard(err, || object(p)?.settings(&words(narg, arg)?)) }
+}
+
+/// `setflag`: LAMMPS' (ntypes+1)² block, marked for the pairs this line sets.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_coeff(
+    p: *mut DmpPair,
+    ntypes: c_int,
+    narg: c_int,
+    arg: *const *const c_char,
+    setflag: *mut c_int,
+    err: *mut DmpError,
+) -> bool {
+    unsafe {
+        guard(err, || {
+            let n = count(ntypes);
+            let flags = slice_mut(setflag, (n + 1) * (n + 1));
+            object(p)?.coeff(n, &words(narg, arg)?, flags)
+        })
+    }
+}
+
+/// Checks at `init_style`; `viscosity` holds the instance's `viscosity` commands (null: none).
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_init(p: *mut DmpPair, viscosity: *const DmpViscosity, err: *mut DmpError) -> bool {
+    unsafe {
+        guard(err, || {
+            let rules = viscosity.as_ref().map(|v| &v.0);
+            object(p)?.init(rules)
+        })
+    }
+}
+
+/// The cutoff of types `i`, `j` into `cut`.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_init_one(p: *mut DmpPair, i: c_int, j: c_int, cut: *mut f64, err: *mut DmpError) -> bool {
+    unsafe {
+        guard(err, || {
+            let out = try_mut(cut, "cut")?;
+            *out = object(p)?.init_one(count(i), count(j))?;
+            Ok(())
+        })
+    }
+}
+
+/// One force evaluation; `cutsq` the style's (ntypes+1)² squared cutoffs as LAMMPS set them,
+/// `dimension` 2 or 3, `newton` LAMMPS' newton_pair; `virial` null: none requested.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_compute(
+    p: *mut DmpPair,
+    atoms: *const DmpAtoms,
+    list: *const DmpNeighList,
+    cutsq: *const f64,
+    dimension: c_int,
+    newton: c_int,
+    virial: *const DmpVirial,
+    err: *mut DmpError,
+) -> bool {
+    unsafe {
+        guard(err, || {
+            let pair = object(p)?;
+            let (a, l) = (try_ref(atoms, "atoms")?, try_ref(list, "neighbour list")?);
+            let nall = count(a.nall);
+            let parts = particles(a);
+            let mut out = Rates { f: vec3_mut(a.f, nall), drho: slice_mut(a.drho, nall), desph: slice_mut(a.desph, nall) };
+            let req = virial_request(virial, nall);
+            let cutsq = cutsq_of(cutsq, a.ntypes);
+            pair.compute(&parts, &mut out, &raw_list(l, nall)?, cutsq, dimension == 3, newton != 0, req)
+        })
+    }
+}
+
+/// The first half of a compute of a style with per-atom viscosities ([`SphPair::prepare`]).
+/// `*ghosts_from_owners` is set first, and on every rank alike: 1 when the style has per-atom
+/// viscosities, and the caller brings the ghosts' values from their owners (into
+/// [`dmp_pair_atom_viscosity`]'s array, which then exists even if this call fails) before
+/// [`dmp_pair_compute`]; 0 when it has nothing to prepare. False and `err` when an owned atom
+/// fails.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_prepare(
+    p: *mut DmpPair,
+    atoms: *const DmpAtoms,
+    ghosts_from_owners: *mut c_int,
+    err: *mut DmpError,
+) -> bool {
+    unsafe {
+        guard(err, || {
+            let pair = object(p)?;
+            *try_mut(ghosts_from_owners, "ghosts_from_owners")? = pair.uses_atom_viscosity() as c_int;
+            pair.prepare(&particles(try_ref(atoms, "atoms")?))?;
+            Ok(())
+        })
+    }
+}
+
+/// The per-atom viscosities of the last [`dmp_pair_prepare`], `nall` (local + ghost) of them,
+/// for the forward communication to fill the ghosts'; null and `err` when the style has no
+/// array of that length.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_atom_viscosity(p: *mut DmpPair, nall: c_int, err: *mut DmpError) -> *mut f64 {
+    unsafe {
+        entry(err, || {
+            let a = object(p)?.atom_viscosity_mut();
+            if a.len() != count(nall) {
+                return Err(UserError(format!(
+                    "lammps-dmp internal error: {} per-atom viscosities for {} atoms",
+                    a.len(),
+                    count(nall)
+                )));
+            }
+            Ok(a.as_mut_ptr())
+        })
+    }
+}
+
+/// Per type (ntypes + 1 rows of 3 doubles in `out`), over this rank's owned atoms: the largest
+/// sound speed the style uses, −(the smallest density), the largest μ/ρ of atoms with a
+/// viscosity law; −∞ where there are none. For the caller's MPI_MAX and [`dmp_pair_dt_check`].
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_type_stats(p: *mut DmpPair, atoms: *const DmpAtoms, out: *mut f64, err: *mut DmpError) -> bool {
+    unsafe {
+        guard(err, || {
+            let pair = object(p)?;
+            let a = try_ref(atoms, "atoms")?;
+            let out = slice_mut(out as *mut [f64; 3], count(a.ntypes) + 1);
+            pair.local_type_stats(&particles(a), out);
+            Ok(())
+        })
+    }
+}
+
+/// The time-step check at `run` from the global per-type `stats` of [`dmp_pair_type_stats`]:
+/// 1 and a message in `warning` when `dt` exceeds a limit of the scene (acoustic, viscous or heat
+/// diffusion) and that warning was not given before, 0 when not, -1 and `err` on failure.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_dt_check(
+    p: *mut DmpPair,
+    ntypes: c_int,
+    stats: *const f64,
+    dt: f64,
+    dimension: c_int,
+    warning: *mut DmpError,
+    err: *mut DmpError,
+) -> c_int {
+    unsafe {
+        warning_outcome(err, warning, || {
+            let pair = object(p)?;
+            let stats = slice(stats as *const [f64; 3], count(ntypes) + 1);
+            Ok(pair.dt_check(stats, dt, dimension == 3))
+        })
+    }
+}
+
+/// `sph/rhosum`: 1 if the density of the owned atoms was recomputed, 0 if not, -1 on error.
+/// Over a half list; with `newton` the ghosts' rho then hold sums for their owners (reverse
+/// communication with [`dmp_unpack_add`]). Atoms with `mask & frozen != 0` (`fix
+/// sph/fullstationary` groups) keep their density.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_rho_sum(
+    p: *mut DmpPair,
+    atoms: *const DmpAtoms,
+    list: *const DmpNeighList,
+    cutsq: *const f64,
+    dimension: c_int,
+    newton: c_int,
+    ntimestep: i64,
+    mask: *const c_int,
+    frozen: c_int,
+    err: *mut DmpError,
+) -> c_int {
+    unsafe {
+        entry(err, || {
+            let pair = object(p)?;
+            let (a, l) = (try_ref(atoms, "atoms")?, try_ref(list, "neighbour list")?);
+            let nall = count(a.nall);
+            let x = vec3(a.x, nall);
+            let typ = slice(a.type_, nall);
+            let mass = slice(a.mass, count(a.ntypes) + 1);
+            let rho = slice_mut(a.rho, nall);
+            let cutsq = cutsq_of(cutsq, a.ntypes);
+            let keep = if frozen != 0 { Some((slice(mask, nall), frozen)) } else { None };
+            let local = (a.nlocal.clamp(0, a.nall.max(0)) as usize, newton != 0);
+            let list = raw_list(l, nall)?;
+            let did = pair.rho_sum(x, typ, mass, rho, &list, cutsq, dimension == 3, local, ntimestep, keep)?;
+            Ok(did as c_int)
+        })
+    }
+}

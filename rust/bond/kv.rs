@@ -153,7 +153,7 @@ impl KelvinVoigt {
     /// half-step velocity, as a mass defect b dt (tests/test_bond_kv.py): while dt < m/b. The
     /// warning names each limit dt exceeds, with its bond type and factor.
     pub fn dt_warning(&self, mass_min: &[f64], dt: f64) -> Option<String> {
-        use crate::sph::timestep::{g6, tighter, warning, Limit};
+        use crate::sph::timestep::{g6, tighter, warning, Limit, LimitKind};
         let (mut spring, mut dashpot) = (None, None);
         for t in 1..=self.n {
             let Some(&m) = mass_min.get(t) else { continue };
@@ -163,11 +163,14 @@ impl KelvinVoigt {
             let c = self.coeff[t];
             if c.k > 0.0 {
                 let at = format!("bond type {t}: K = {}, m = {}", g6(c.k), g6(m));
-                tighter(&mut spring, Limit { kind: "spring", formula: "2/omega0 = sqrt(m/K)".into(), dt: (m / c.k).sqrt(), at });
+                tighter(
+                    &mut spring,
+                    Limit { kind: LimitKind::Spring, formula: "2/omega0 = sqrt(m/K)".into(), dt: (m / c.k).sqrt(), at },
+                );
             }
             if c.b > 0.0 {
                 let at = format!("bond type {t}: b = {}, m = {}", g6(c.b), g6(m));
-                tighter(&mut dashpot, Limit { kind: "dashpot", formula: "m/b".into(), dt: m / c.b, at });
+                tighter(&mut dashpot, Limit { kind: LimitKind::Dashpot, formula: "m/b".into(), dt: m / c.b, at });
             }
         }
         let limits: Vec<Limit> = spring.into_iter().chain(dashpot).collect();

@@ -36,9 +36,9 @@ pub trait EquationOfState {
     const PER_TYPE: Option<&'static str> = None;
     /// The equation of state reads the heat capacity (its error messages then show cv).
     const READS_CV: bool = false;
-    /// `sph/lj`: P/ρ² carries the long-range correction of a fluid truncated at h
-    /// (added per pair, from the pair's h).
-    const LONG_RANGE_CORRECTION: bool = false;
+    /// `sph/lj`: P/ρ² carries the long-range correction of a fluid truncated at h, this
+    /// function of the pair's h (added per pair; evaluated once per type pair per compute).
+    const LONG_RANGE_CORRECTION: Option<fn(f64) -> f64> = None;
 
     /// Reads the style's own `pair_coeff` words (h is read by the caller): the type pair's
     /// viscosity coefficient and, if the style has them, the per-type coefficients.

@@ -4,11 +4,11 @@
 //! `viscosity` command's laws, and the choice of the monomorphized loop (the viscosity source,
 //! the kernel, the dimension and the tally, each resolved once).
 
+use super::base::{with_kernel, Base, KernelLoop, PairStyle, VirialRequest};
 use super::eos::{AtomState, EquationOfState};
 use super::loops::{self, AllPairsAtomViscosity, Inviscid, SomePairsAtomViscosity, TypePairViscosity, TypePairs, Viscous};
-use super::pair::{with_kernel, Base, KernelLoop, PairStyle, VirialRequest};
 use super::tally::{Tally, VirialTally};
-use super::timestep::Limit;
+use super::timestep::{Limit, LimitKind};
 use super::viscosity::{atom_viscosity, fault_message, ViscosityModel, ViscosityRules};
 use super::{Dim, Kernel, NeighborList, Particles, Rates};
 use crate::args::{Result, UserError};
@@ -113,11 +113,11 @@ impl<E: EquationOfState, M: ViscousTerm> PairStyle for ForceStyle<E, M> {
     fn dt_limits(&self, stats: &[[f64; 3]], three_d: bool) -> Vec<Limit> {
         self.base.limits(stats, three_d, true, |sp| {
             Some(if self.law_pair.get(sp.k).copied().unwrap_or(false) {
-                ("viscous", sp.nu_max, "mu/rho of the viscosity law")
+                (LimitKind::Viscous, sp.nu_max, "mu/rho of the viscosity law")
             } else if M::MORRIS {
-                ("viscous", sp.transport / sp.rho_min, "mu/rho")
+                (LimitKind::Viscous, sp.transport / sp.rho_min, "mu/rho")
             } else {
-                ("viscous", sp.transport * sp.c * sp.h / 8.0, "alpha c h/8")
+                (LimitKind::Viscous, sp.transport * sp.c * sp.h / 8.0, "alpha c h/8")
             })
         })
     }
@@ -238,7 +238,7 @@ impl<E: EquationOfState, M: ViscousTerm, L: NeighborList, V: Viscous> KernelLoop
         let ForceLoop { tab, visc, state, p, out, list, newton, .. } = self;
         if M::MORRIS {
             loops::morris::<K, T, L, V>(tab, visc, state, p, out, list, newton, tally)
-        } else if E::LONG_RANGE_CORRECTION {
+        } else if E::LONG_RANGE_CORRECTION.is_some() {
             loops::monaghan::<K, T, L, V, true>(tab, visc, state, p, out, list, newton, tally)
         } else {
             loops::monaghan::<K, T, L, V, false>(tab, visc, state, p, out, list, newton, tally)

@@ -3,11 +3,11 @@
 //!
 //! `pair_coeff I J D h`, both per type pair.
 
+use super::base::{with_kernel, Base, KernelLoop, PairStyle, VirialRequest};
 use super::kernel::{Dim, Kernel};
 use super::loops::{self, TypePairs};
-use super::pair::{with_kernel, Base, KernelLoop, PairStyle, VirialRequest};
 use super::tally::Tally;
-use super::timestep::Limit;
+use super::timestep::{Limit, LimitKind};
 use super::viscosity::ViscosityRules;
 use super::{NeighborList, Particles, Rates};
 use crate::args::{Bound, Result};
@@ -43,7 +43,7 @@ impl PairStyle for HeatConduction {
 
     /// The heat-diffusion limit C h²/D (C = 0.1 in 2D, 0.09 in 3D).
     fn dt_limits(&self, stats: &[[f64; 3]], three_d: bool) -> Vec<Limit> {
-        self.base.limits(stats, three_d, false, |sp| Some(("heat diffusion", sp.transport, "pair_coeff D")))
+        self.base.limits(stats, three_d, false, |sp| Some((LimitKind::HeatDiffusion, sp.transport, "pair_coeff D")))
     }
 
     fn compute<L: NeighborList>(
@@ -57,7 +57,7 @@ impl PairStyle for HeatConduction {
         _virial: VirialRequest,
     ) -> Result<()> {
         self.base.check_owned(p)?;
-        let tab = &self.base.tables(cutsq, p.mass, &[], false)?;
+        let tab = &self.base.tables(cutsq, p.mass, &[], None)?;
         with_kernel(three_d, self.base.kernel, None, HeatLoop { tab, p, desph: &mut *out.desph, list, newton });
         Ok(())
     }

@@ -12,10 +12,11 @@
 //! interfaces between unlike conductivities).
 //! The style changes only desph; the sum of E is conserved to round-off.
 
+use super::base::{with_kernel, KernelLoop, TypeTable};
 use super::kernel::{Dim, Kernel, KernelKind};
 use super::loops::{self, TypePairs};
-use super::pair::{with_kernel, KernelLoop, TypeTable};
 use super::tally::Tally;
+use super::timestep::g6;
 use super::{NeighborList, Particles};
 use crate::args::{parse_type_range, Args, Bound, Result, UserError};
 
@@ -491,32 +492,10 @@ impl HeatGasLiquid {
         };
         self.fill_temperatures(p)?;
         let t = &self.table;
-        let tab = &TypePairs::new(n1, cutsq, &t.cut, &conductances(&self.kappa, mean), p.mass, &[], false);
+        let tab = &TypePairs::new(n1, cutsq, &t.cut, &conductances(&self.kappa, mean), p.mass, &[], None);
         let temp = &self.temp[..];
         with_kernel(three_d, kernel, None, Exchange { tab, p, temp, desph, list, newton });
         Ok(())
-    }
-}
-
-/// A number with 6 significant digits, as C's `%.6g` prints it.
-pub fn g6(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
-    }
-    let exp = v.abs().log10().floor() as i32;
-    let trim = |s: String| -> String {
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
-    };
-    if (-5..6).contains(&exp) {
-        trim(format!("{:.*}", (5 - exp).max(0) as usize, v))
-    } else {
-        let s = format!("{v:.5e}");
-        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
-        format!("{}e{}", trim(m.to_string()), e)
     }
 }
 

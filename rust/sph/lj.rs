@@ -55,7 +55,7 @@ impl EquationOfState for LjEos {
     type Coeffs = ();
     const WORDS: &'static [&'static str] = &["I", "J", "viscosity", "h"];
     const READS_CV: bool = true;
-    const LONG_RANGE_CORRECTION: bool = true;
+    const LONG_RANGE_CORRECTION: Option<fn(f64) -> f64> = Some(lennard_jones_lrc);
 
     fn parse(a: &Args) -> Result<(f64, Option<()>)> {
         Ok((a.real(2, "viscosity", Bound::NonNegative)?, None))

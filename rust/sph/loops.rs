@@ -18,7 +18,6 @@ use std::marker::PhantomData;
 
 use self::simd::{Gather, Isa, Job, Lanes, LANES};
 use super::kernel::{wendland_w0, wendland_w_sq, Dim, Kernel};
-use super::lj::lennard_jones_lrc;
 use super::tally::Tally;
 use super::{NeighborList, Particles, Rates, NEIGHMASK};
 use crate::vec3::{dot, sub};
@@ -62,8 +61,16 @@ pub struct TypePairs {
 impl TypePairs {
     /// The tables for cut² `cutsq`, supports `cut`, pair parameters `param` (all row-major over
     /// (ntypes + 1)², mirrored), per-type masses `mass` (index 0 unused), `law[k]` for per-atom
-    /// viscosity (may be empty: none), with the LJ long-range correction if `lj_lrc`.
-    pub fn new(n1: usize, cutsq: &[f64], cut: &[f64], param: &[f64], mass: &[f64], law: &[bool], lj_lrc: bool) -> Self {
+    /// viscosity (may be empty: none), with a style's long-range correction `lrc(h)` (`sph/lj`'s) if any.
+    pub fn new(
+        n1: usize,
+        cutsq: &[f64],
+        cut: &[f64],
+        param: &[f64],
+        mass: &[f64],
+        law: &[bool],
+        lrc: Option<fn(f64) -> f64>,
+    ) -> Self {
         let mut pairs = vec![PairConst::default(); n1 * n1];
         for it in 0..n1 {
             for jt in 0..n1 {
@@ -79,7 +86,7 @@ impl TypePairs {
                     eps_h2: 0.01 * h * h,
                     param: param.get(k).copied().unwrap_or(0.0),
                     four_ih: 4.0 / h,
-                    lrc: if lj_lrc { lennard_jones_lrc(h) } else { 0.0 },
+                    lrc: lrc.map_or(0.0, |f| f(h)),
                     jmass: mj,
                     mimj: mi * mj,
                     mred2: 2.0 * mi * mj / (mi + mj),

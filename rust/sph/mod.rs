@@ -3,11 +3,13 @@
 //! * the styles: [`taitwater`], [`taitwater_morris`], [`idealgas`], [`lj`], [`nasgliquid`] (an
 //!   equation of state each, over the shared force loops of [`force`]), [`heatconduction`],
 //!   [`rhosum`], and the liquid–gas heat exchange [`heatgasliquid`];
-//! * what they share: [`eos`] (the equation-of-state trait), [`pair`] (the registry of styles,
-//!   coefficient tables, checks, the kernel/dimension/tally dispatch), [`kernel`] (smoothing
+//! * what they share: [`eos`] (the equation-of-state trait), [`pair`] (the registry of styles),
+//!   [`base`] (the style interface, coefficient tables, checks, the kernel/dimension/tally
+//!   dispatch; it names no style), [`kernel`] (smoothing
 //!   kernels), [`loops`] (the pair loops), [`tally`] (virial bookkeeping), [`timestep`]
 //!   (time-step limits), [`viscosity`] (the per-atom viscosity laws of the `viscosity` command).
 
+pub mod base;
 #[cfg(test)]
 mod cloud;
 pub mod eos;

@@ -4,9 +4,9 @@
 //! `pair_style sph/rhosum nstep [kernel quartic|wendland]`, `pair_coeff I J h`; the
 //! self-density of type t uses the h of the t–t pair.
 
+use super::base::{parse_kernel, with_kernel, Base, KernelLoop, PairStyle, VirialRequest};
 use super::kernel::{Dim, Kernel, KernelKind};
 use super::loops::{self, TypePairs};
-use super::pair::{parse_kernel, with_kernel, Base, KernelLoop, PairStyle, VirialRequest};
 use super::tally::Tally;
 use super::timestep::Limit;
 use super::viscosity::ViscosityRules;
@@ -93,7 +93,7 @@ impl RhoSum {
         if self.nstep == 0 || ntimestep % self.nstep != 0 {
             return Ok(false);
         }
-        let tab = &self.base.tables(cutsq, mass, &[], false)?;
+        let tab = &self.base.tables(cutsq, mass, &[], None)?;
         if let Some((mask, _)) = keep {
             if mask.len() < rho.len() {
                 return Err(UserError("lammps-dmp internal error: atom masks shorter than the atoms".into()));

@@ -29,11 +29,34 @@ pub fn diffusion_coefficient(three_d: bool) -> f64 {
     }
 }
 
+/// Which limit of a scene a [`Limit`] is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LimitKind {
+    Acoustic,
+    Viscous,
+    HeatDiffusion,
+    /// `bond_style kv`'s spring and dashpot
+    Spring,
+    Dashpot,
+}
+
+impl LimitKind {
+    /// As the warnings name it.
+    pub fn name(self) -> &'static str {
+        match self {
+            LimitKind::Acoustic => "acoustic",
+            LimitKind::Viscous => "viscous",
+            LimitKind::HeatDiffusion => "heat diffusion",
+            LimitKind::Spring => "spring",
+            LimitKind::Dashpot => "dashpot",
+        }
+    }
+}
+
 /// One limit of a scene: which, its formula, its value and where it is tightest.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Limit {
-    /// "acoustic", "viscous", "heat diffusion"
-    pub kind: &'static str,
+    pub kind: LimitKind,
     /// the formula with its coefficient, e.g. "0.125 h/c"
     pub formula: String,
     pub dt: f64,
@@ -53,7 +76,9 @@ pub fn warning(style: &str, dt: f64, limits: &[Limit]) -> Option<String> {
     let over: Vec<String> = limits
         .iter()
         .filter(|l| dt > l.dt)
-        .map(|l| format!("the {} limit dt < {} = {} ({}) by a factor {}", l.kind, l.formula, g6(l.dt), l.at, g6(dt / l.dt)))
+        .map(|l| {
+            format!("the {} limit dt < {} = {} ({}) by a factor {}", l.kind.name(), l.formula, g6(l.dt), l.at, g6(dt / l.dt))
+        })
         .collect();
     if over.is_empty() {
         return None;
@@ -67,7 +92,24 @@ pub fn warning(style: &str, dt: f64, limits: &[Limit]) -> Option<String> {
 
 /// A number with 6 significant digits, as C's `%.6g` prints it.
 pub fn g6(v: f64) -> String {
-    super::heatgasliquid::g6(v)
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let exp = v.abs().log10().floor() as i32;
+    let trim = |s: String| -> String {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    };
+    if (-5..6).contains(&exp) {
+        trim(format!("{:.*}", (5 - exp).max(0) as usize, v))
+    } else {
+        let s = format!("{v:.5e}");
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        format!("{}e{}", trim(m.to_string()), e)
+    }
 }
 
 #[cfg(test)]
@@ -76,8 +118,13 @@ mod tests {
 
     #[test]
     fn the_warning_names_each_exceeded_limit_with_its_factor() {
-        let a = Limit { kind: "acoustic", formula: "0.125 h/c".into(), dt: 0.01875, at: "types 1 1: h = 1.5, c = 10".into() };
-        let v = Limit { kind: "viscous", formula: "0.1 h^2/nu".into(), dt: 0.5, at: "type 1".into() };
+        let a = Limit {
+            kind: LimitKind::Acoustic,
+            formula: "0.125 h/c".into(),
+            dt: 0.01875,
+            at: "types 1 1: h = 1.5, c = 10".into(),
+        };
+        let v = Limit { kind: LimitKind::Viscous, formula: "0.1 h^2/nu".into(), dt: 0.5, at: "type 1".into() };
         assert_eq!(warning("pair_style sph/taitwater", 0.01, &[a.clone(), v.clone()]), None);
         let w = warning("pair_style sph/taitwater", 0.0375, &[a.clone(), v.clone()]).unwrap();
         assert_eq!(
@@ -88,9 +135,9 @@ mod tests {
         let w = warning("x", 1.0, &[a, v]).unwrap();
         assert!(w.contains("by a factor 53.3333, and the viscous limit dt < 0.1 h^2/nu = 0.5 (type 1) by a factor 2"), "{w}");
         let mut best = None;
-        tighter(&mut best, Limit { kind: "acoustic", formula: String::new(), dt: 2.0, at: String::new() });
-        tighter(&mut best, Limit { kind: "acoustic", formula: String::new(), dt: f64::INFINITY, at: String::new() });
-        tighter(&mut best, Limit { kind: "acoustic", formula: String::new(), dt: 1.0, at: "here".into() });
+        tighter(&mut best, Limit { kind: LimitKind::Acoustic, formula: String::new(), dt: 2.0, at: String::new() });
+        tighter(&mut best, Limit { kind: LimitKind::Acoustic, formula: String::new(), dt: f64::INFINITY, at: String::new() });
+        tighter(&mut best, Limit { kind: LimitKind::Acoustic, formula: String::new(), dt: 1.0, at: "here".into() });
         assert_eq!(best.unwrap().at, "here");
     }
 }

@@ -90,7 +90,7 @@ impl Cloud {
                 law[b] = l;
             }
         }
-        let tab = TypePairs::new(n1, &cutsq, &cut, &param, &mass, &law, true);
+        let tab = TypePairs::new(n1, &cutsq, &cut, &param, &mass, &law, Some(crate::sph::lj::lennard_jones_lrc));
         let nlocal = 3 * n / 4;
         let skin = 1.3 * cmax;
         let mut neigh = vec![Vec::new(); n];

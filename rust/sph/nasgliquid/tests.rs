@@ -6,9 +6,9 @@
 //! arithmetic outside this crate.
 
 use super::*;
+use crate::sph::base::PairStyle;
 use crate::sph::cloud::*;
 use crate::sph::idealgas::ideal_gas_state;
-use crate::sph::pair::PairStyle;
 use approx::assert_relative_eq;
 
 /// Liquid water, ECOGEN's NASG set (physics.md).

@@ -63,12 +63,12 @@ fn tables_are_mirrored_at_init() {
     let cutsq = p.cutsq_of_set_pairs();
     let mass = [0.0, 1.0, 3.0];
     let base = each_style!(&p.0, s => s.base());
-    let t = base.tables(&cutsq, &mass, &[], false).unwrap();
+    let t = base.tables(&cutsq, &mass, &[], None).unwrap();
     let pc = t.pairs[2 * 3 + 1];
     assert_eq!(pc.param, 0.2);
     assert_eq!(pc.cutsq, 0.36);
     assert_eq!((pc.h, pc.ih, pc.jmass, pc.mimj), (0.6, 1.0 / 0.6, 1.0, 3.0));
     assert_eq!(pc.mred2, 2.0 * 3.0 * 1.0 / 4.0);
-    assert!(base.tables(&cutsq[1..], &mass, &[], false).is_err());
-    assert!(base.tables(&cutsq, &mass[1..], &[], false).is_err());
+    assert!(base.tables(&cutsq[1..], &mass, &[], None).is_err());
+    assert!(base.tables(&cutsq, &mass[1..], &[], None).is_err());
 }

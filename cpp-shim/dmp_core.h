@@ -57,6 +57,16 @@ typedef enum DmpFixStage {
 } DmpFixStage;
 
 /**
+ * The per-atom fields of `atom_style sph`, as the bits of [`dmp_pair_needs`]'s `fields`.
+ */
+typedef enum DmpSphField {
+  DmpSphField_Rho = 1,
+  DmpSphField_Esph = 2,
+  DmpSphField_Vest = 4,
+  DmpSphField_Cv = 8,
+} DmpSphField;
+
+/**
  * The SPH pair styles of the Rust core, one variant each; crosses the C ABI (`dmp_pair_new`)
  * as the C enum `DmpPairKind` of dmp_core.h. Every variant has its line in the registry below
  * (the compiler checks it: the registry's matches are exhaustive).
@@ -466,6 +476,16 @@ bool dmp_pair_coeff(struct DmpPair *p, int ntypes, int narg, const char *const *
  * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
  */
 bool dmp_pair_init(struct DmpPair *p, const struct DmpViscosity *viscosity, struct DmpError *err);
+
+/**
+ * What the style needs of LAMMPS, for its `init_style`: the `DmpSphField` bits of the
+ * per-atom fields it reads into `fields`, and into `units` 1 when its physics needs LAMMPS'
+ * mass, length and time units to agree, else 0.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+ */
+bool dmp_pair_needs(struct DmpPair *p, int *fields, int *units, struct DmpError *err);
 
 /**
  * The cutoff of types `i`, `j` into `cut`.

@@ -33,7 +33,7 @@ DmpIntegrate integrate_view(LAMMPS_NS::Atom *atom, int nlocal, int groupbit, dou
 int register_styles(LAMMPS_NS::LAMMPS *lmp);
 
 // The per-atom SPH fields a style reads, for require_sph_atom_style.
-enum SphField { SPH_RHO = 1, SPH_ESPH = 2, SPH_VEST = 4, SPH_CV = 8 };
+enum SphField { SPH_RHO = DmpSphField_Rho, SPH_ESPH = DmpSphField_Esph, SPH_VEST = DmpSphField_Vest, SPH_CV = DmpSphField_Cv };
 
 // Names the style and the missing fields when the atom style lacks SPH fields the style reads
 // (`fields`, SphField bits): "<style> requires atom_style sph (or hybrid with sph): the atom

@@ -21,7 +21,7 @@ using namespace LAMMPS_NS;
 using namespace dmp;
 
 PairSPH::PairSPH(LAMMPS *lmp, DmpPairKind kind_) :
-    Pair(lmp), core(dmp_pair_new(kind_)), kind(kind_), name(core ? dmp_pair_label(core) : "pair_style sph")
+    Pair(lmp), core(dmp_pair_new(kind_)), name(core ? dmp_pair_label(core) : "pair_style sph")
 {
   restartinfo = 0;    // like upstream: coefficients are not stored in restart files
   single_enable = 0;
@@ -50,15 +50,23 @@ void PairSPH::coeff(int narg, char **arg)
 
 void PairSPH::init_style()
 {
-  bool heat = (kind == DmpPairKind_HeatConduction);
-  require_sph_atom_style(lmp, name, SPH_RHO | SPH_ESPH | (heat ? 0 : SPH_VEST) | (kind == DmpPairKind_Lj ? SPH_CV : 0));
-  if (!heat) require_mass_length_time_units(lmp, name);
-  require_per_type_masses(lmp, name);
+  require_needs();
   DmpError err;
   check_outcome(lmp, dmp_pair_init(core, viscosity_rules_at_init(lmp), &err), err);
   compat::request_neighbor_list(this, neighbor, instance_me);
   require_deferred_checks(lmp);
   check_timestep();
+}
+
+// what the style needs of LAMMPS (its fields, consistent units, per-type masses), as the core says
+void PairSPH::require_needs()
+{
+  int fields = 0, units = 0;
+  DmpError err;
+  check_outcome(lmp, dmp_pair_needs(core, &fields, &units, &err), err);
+  require_sph_atom_style(lmp, name, fields);
+  if (units) require_mass_length_time_units(lmp, name);
+  require_per_type_masses(lmp, name);
 }
 
 // warn (from rank 0) when the time step exceeds the scene's acoustic, viscous or diffusion

@@ -27,11 +27,11 @@ class PairSPH : public LAMMPS_NS::Pair {
 
  protected:
   DmpPair *core;
-  DmpPairKind kind;
   const char *name;    // "pair_style sph/...", owned by the core
   // the Rust core's per-atom viscosities (local + ghost) during a compute, for the forward communication
   double *atom_viscosity = nullptr;
   void check_timestep();
+  void require_needs();
 };
 
 }    // namespace dmp

@@ -38,8 +38,7 @@ PairSPHRhoSum::PairSPHRhoSum(LAMMPS *lmp) : PairSPH(lmp, DmpPairKind_RhoSum), fr
 
 void PairSPHRhoSum::init_style()
 {
-  require_sph_atom_style(lmp, name, SPH_RHO);
-  require_per_type_masses(lmp, name);
+  require_needs();
   DmpError err;
   check_outcome(lmp, dmp_pair_init(core, nullptr, &err), err);
   frozen = fullstationary_groupbits(lmp);

@@ -86,6 +86,38 @@ pub unsafe extern "C" fn dmp_pair_init(p: *mut DmpPair, viscosity: *const DmpVis
     }
 }
 
+/// The per-atom fields of `atom_style sph`, as the bits of [`dmp_pair_needs`]'s `fields`.
+#[repr(C)]
+pub enum DmpSphField {
+    Rho = 1,
+    Esph = 2,
+    Vest = 4,
+    Cv = 8,
+}
+
+/// What the style needs of LAMMPS, for its `init_style`: the `DmpSphField` bits of the
+/// per-atom fields it reads into `fields`, and into `units` 1 when its physics needs LAMMPS'
+/// mass, length and time units to agree, else 0.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_needs(p: *mut DmpPair, fields: *mut c_int, units: *mut c_int, err: *mut DmpError) -> bool {
+    unsafe {
+        guard(err, || {
+            let n = object(p)?.needs();
+            let (fields, units) = (try_mut(fields, "fields")?, try_mut(units, "units")?);
+            let bit = |on: bool, f: DmpSphField| if on { f as c_int } else { 0 };
+            *fields = bit(n.rho, DmpSphField::Rho)
+                | bit(n.esph, DmpSphField::Esph)
+                | bit(n.vest, DmpSphField::Vest)
+                | bit(n.cv, DmpSphField::Cv);
+            *units = n.units as c_int;
+            Ok(())
+        })
+    }
+}
+
 /// The cutoff of types `i`, `j` into `cut`.
 ///
 /// # Safety

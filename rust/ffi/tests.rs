@@ -126,3 +126,25 @@ fn pack_and_unpack_check_their_indices() {
         assert_eq!(dmp_unpack_add(1, [3].as_ptr(), [1.0, 1.0].as_ptr(), 2, 3, dst.as_mut_ptr()), -1);
     }
 }
+
+#[test]
+fn the_core_says_what_a_style_needs() {
+    let needs = |kind: PairKind| {
+        let p = dmp_pair_new(kind as c_int);
+        let (mut fields, mut units) = (-1, -1);
+        let mut err = new_error();
+        // SAFETY: p came from dmp_pair_new, the outputs are valid
+        unsafe {
+            assert!(dmp_pair_needs(p, &mut fields, &mut units, &mut err));
+            dmp_pair_free(p);
+        }
+        (fields, units)
+    };
+    let (rho, esph, vest, cv) =
+        (DmpSphField::Rho as c_int, DmpSphField::Esph as c_int, DmpSphField::Vest as c_int, DmpSphField::Cv as c_int);
+    assert_eq!(needs(PairKind::TaitWater), (rho | esph | vest, 1));
+    assert_eq!(needs(PairKind::NasgLiquid), (rho | esph | vest, 1));
+    assert_eq!(needs(PairKind::Lj), (rho | esph | vest | cv, 1));
+    assert_eq!(needs(PairKind::HeatConduction), (rho | esph, 0));
+    assert_eq!(needs(PairKind::RhoSum), (rho, 0));
+}

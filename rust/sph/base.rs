@@ -21,10 +21,25 @@ pub struct VirialRequest<'a> {
     pub per_atom: Option<&'a mut [[f64; 6]]>,
 }
 
+/// What a style needs of LAMMPS: the per-atom fields of `atom_style sph` it reads, and whether
+/// its physics needs LAMMPS' mass, length and time units to agree (every style with forces).
+/// Each style declares it next to its code ([`PairStyle::NEEDS`]); the shim asks for it at
+/// `init_style` (`dmp_pair_needs`) instead of knowing the styles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Needs {
+    pub rho: bool,
+    pub esph: bool,
+    pub vest: bool,
+    pub cv: bool,
+    pub units: bool,
+}
+
 /// What the registry ([`super::pair::SphPair`]) asks of a style. The shared parts have default methods over [`Base`].
 pub trait PairStyle {
     /// A style with no coefficients yet; `label` is "pair_style <name>".
     fn new(label: String) -> Self;
+    /// See [`Needs`].
+    const NEEDS: Needs;
     fn base(&self) -> &Base;
     fn base_mut(&mut self) -> &mut Base;
 

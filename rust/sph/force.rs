@@ -4,7 +4,7 @@
 //! `viscosity` command's laws, and the choice of the monomorphized loop (the viscosity source,
 //! the kernel, the dimension and the tally, each resolved once).
 
-use super::base::{with_kernel, Base, KernelLoop, PairStyle, VirialRequest};
+use super::base::{with_kernel, Base, KernelLoop, Needs, PairStyle, VirialRequest};
 use super::eos::{AtomState, EquationOfState};
 use super::loops::{self, AllPairsAtomViscosity, Inviscid, SomePairsAtomViscosity, TypePairViscosity, TypePairs, Viscous};
 use super::tally::{Tally, VirialTally};
@@ -54,6 +54,8 @@ pub struct ForceStyle<E: EquationOfState, M> {
 }
 
 impl<E: EquationOfState, M: ViscousTerm> PairStyle for ForceStyle<E, M> {
+    const NEEDS: Needs = Needs { rho: true, esph: true, vest: true, cv: E::READS_CV, units: true };
+
     fn new(label: String) -> Self {
         ForceStyle {
             base: Base::new(label),

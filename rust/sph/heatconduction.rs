@@ -3,7 +3,7 @@
 //!
 //! `pair_coeff I J D h`, both per type pair.
 
-use super::base::{with_kernel, Base, KernelLoop, PairStyle, VirialRequest};
+use super::base::{with_kernel, Base, KernelLoop, Needs, PairStyle, VirialRequest};
 use super::kernel::{Dim, Kernel};
 use super::loops::{self, TypePairs};
 use super::tally::Tally;
@@ -18,6 +18,9 @@ pub struct HeatConduction {
 }
 
 impl PairStyle for HeatConduction {
+    /// Heat only: no velocities, no forces whose units must agree.
+    const NEEDS: Needs = Needs { rho: true, esph: true, vest: false, cv: false, units: false };
+
     fn new(label: String) -> Self {
         HeatConduction { base: Base::new(label) }
     }

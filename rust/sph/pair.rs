@@ -7,8 +7,8 @@
 //! ([`super::eos::EquationOfState`]) with a viscous term over the shared loops
 //! ([`super::force::ForceStyle`]); `sph/heatconduction` and `sph/rhosum` have their own loops.
 
-use super::base::PairStyle;
 pub use super::base::VirialRequest;
+use super::base::{Needs, PairStyle};
 use super::kernel::KernelKind;
 use super::timestep::Limit;
 use super::viscosity::ViscosityRules;
@@ -142,6 +142,14 @@ impl SphPair {
             let limits = if dt > 0.0 { s.dt_limits(stats, three_d) } else { Vec::new() };
             s.base_mut().dt_check(&limits, dt)
         })
+    }
+
+    /// What the style needs of LAMMPS (its declaration [`PairStyle::NEEDS`]).
+    pub fn needs(&self) -> Needs {
+        fn of<S: PairStyle>(_: &S) -> Needs {
+            S::NEEDS
+        }
+        each_style!(&self.0, s => of(s))
     }
 
     /// Whether any pair of this style uses the atoms' viscosities.

@@ -4,7 +4,7 @@
 //! `pair_style sph/rhosum nstep [kernel quartic|wendland]`, `pair_coeff I J h`; the
 //! self-density of type t uses the h of the t–t pair.
 
-use super::base::{parse_kernel, with_kernel, Base, KernelLoop, PairStyle, VirialRequest};
+use super::base::{parse_kernel, with_kernel, Base, KernelLoop, Needs, PairStyle, VirialRequest};
 use super::kernel::{Dim, Kernel, KernelKind};
 use super::loops::{self, TypePairs};
 use super::tally::Tally;
@@ -21,6 +21,9 @@ pub struct RhoSum {
 }
 
 impl PairStyle for RhoSum {
+    /// The density alone (from the positions and per-type masses).
+    const NEEDS: Needs = Needs { rho: true, esph: false, vest: false, cv: false, units: false };
+
     fn new(label: String) -> Self {
         let mut base = Base::new(label);
         base.kernel = KernelKind::Quartic;

@@ -77,11 +77,13 @@ fn mpi_include_dirs() -> Vec<PathBuf> {
 fn main() {
     let manifest = PathBuf::from(env::var("CARGO_MANIFEST_DIR").unwrap());
     println!("cargo:rerun-if-changed=cpp-shim");
-    // the C ABI: rust/ffi.rs, and the enums of the core it exports (cbindgen.toml's include)
+    // the C ABI: rust/ffi/, and the enums of the core it exports (cbindgen.toml's include)
     const ABI_SOURCES: [&str; 3] = ["rust/ffi/mod.rs", "rust/sph/pair.rs", "rust/integrate.rs"];
     for f in ABI_SOURCES {
         println!("cargo:rerun-if-changed={f}");
     }
+    // rust/ffi/mod.rs names the files of its entries, which cbindgen follows
+    println!("cargo:rerun-if-changed=rust/ffi");
     println!("cargo:rerun-if-changed=cbindgen.toml");
     println!("cargo:rerun-if-env-changed=DMP_LAMMPS_TREE");
 
@@ -92,7 +94,7 @@ fn main() {
         fail("liblammps.so not found: apt-get install lammps liblammps-dev");
     }
 
-    // 1. the C header of rust/ffi.rs, generated into OUT_DIR and committed as
+    // 1. the C header of rust/ffi/, generated into OUT_DIR and committed as
     //    cpp-shim/dmp_core.h, which the shim compiles against. The build never writes into the
     //    source tree by itself: when the committed copy differs from the generated one it stops
     //    (a stale header is a silent ABI mismatch), and tools/regen-header.sh, which sets

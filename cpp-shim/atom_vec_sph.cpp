@@ -337,6 +337,21 @@ std::string check_restart_records(const char *file)
         return "atom record " + std::to_string(record) + " of per-atom chunk " + std::to_string(nchunk) +
             " (file offset " + std::to_string(p + 8 + 8 * m) + ") gives its length as " + num(len) + " of the " +
             std::to_string(n - m) + " values left in the chunk";
+      // every record opens with x (3 doubles), the atom ID, type, mask, image (integers in the
+      // bits of a double) and v (3 doubles): x and v are checked here, because read_restart
+      // remaps x into a periodic box before anything else sees it, which turns a NaN into the
+      // box's lower bound (LAMMPS 4 Feb 2025 and later remap always; 29 Sep 2021 only on request)
+      if (len >= 11.0) {
+        double r[11];
+        memcpy(r, buf + 8 * m, sizeof r);
+        long long id;
+        memcpy(&id, &r[4], sizeof id);
+        const int at[6] = {1, 2, 3, 8, 9, 10};
+        for (int c = 0; c < 6; c++)
+          if (!std::isfinite(r[at[c]]))
+            return "atom " + std::to_string(id) + " has " + (c < 3 ? "x[" : "v[") + "xyz"[c % 3] + "] = " +
+                num(r[at[c]]) + " (must be finite)";
+      }
       m += (size_t) len;
     }
     p += 8 + 8 * n;

@@ -60,6 +60,7 @@ POOL = ThreadPoolExecutor(max_workers=2)
 # the checks that catch damage, by the text of their ERROR line (first match wins)
 CHECKS = [
     ("read_restart record walk (record length field)", r"read_restart \S+: atom record"),
+    ("read_restart record walk (x, v finite)", r"read_restart \S+: atom \d+ has [xv]\["),
     ("atom_style sph read check (type, non-finite field, position, mass)", r"atom_style sph: read_restart"),
     ("viscosity section check", r"viscosity: the restart file's viscosity laws"),
     ("LAMMPS: file ends early", r"Unexpected end of|end of restart file|Unexpected end"),
@@ -221,9 +222,12 @@ class TargetedDamage(unittest.TestCase):
             err = self.read_with(self.replace(at + 64, float("nan")), np)
             self.assertIn("read_restart damaged.restart: atom %d has v[y] = nan (must be finite)" % tag, err)
 
-    def test_position_outside_the_box_is_not_unpacked(self):
-        # read_restart keeps only the atoms inside a rank's sub-domain: LAMMPS' own count check
+    def test_non_finite_position_is_named_before_lammps_remaps_it(self):
+        # read_restart remaps x into a periodic box as it unpacks (always since 2022), which turns
+        # a NaN into the box's lower bound: the record walk before it names the atom
         k = 3
         at = self.record(k)
-        err = self.read_with(self.replace(at, float("nan")))
-        self.assertIn("Did not assign all restart atoms correctly", err)
+        tag = int(self.atoms["id"][k])
+        for np in (1, 2):
+            err = self.read_with(self.replace(at, float("nan")), np)
+            self.assertIn("read_restart damaged.restart: atom %d has x[x] = nan (must be finite)" % tag, err)

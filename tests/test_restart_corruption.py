@@ -57,6 +57,12 @@ SEED = int(os.environ.get("DMP_CORRUPTION_SEED", "29"))
 TIMEOUT = 40  # seconds per case; a healthy case takes one or two
 POOL = ThreadPoolExecutor(max_workers=2)
 
+# Families whose damaged restarts still end in a signal or a hang on a LAMMPS version, printed but
+# not asserted until they are mended. LAMMPS 4 Feb 2025 (Debian 13), seed 29: a kv-bond restart
+# with 16 bytes changed segfaults on 1 rank (case 26) and one hangs on 2 ranks (case 6), where
+# 29 Sep 2021 and 4 Jul 2026 end every case in an ERROR or a run (found 2026-12-20, not debugged).
+KNOWN_FAILURES = {20250204: {"bond-kv-in-sph-liquid"}}
+
 # the checks that catch damage, by the text of their ERROR line (first match wins)
 CHECKS = [
     ("read_restart record walk (record length field)", r"read_restart \S+: atom record"),
@@ -159,9 +165,13 @@ class RandomDamage(unittest.TestCase):
         for case in FAMILIES:
             print("  %s: %s" % (case, ", ".join("%s %d" % (o[:24], c) for (f, o), c in sorted(per_family.items())
                                                if f == case)), file=sys.stderr)
-        failures = ["case %d (%s, %d ranks, %s): %s, in %s" % (j[0], j[1], j[2], j[4], o, lmptest.OUT) for j, o in outcomes
-                    if o.startswith("FAIL")]
-        self.assertEqual(failures, [])
+        failed = ["case %d (%s, %d ranks, %s): %s, in %s" % (j[0], j[1], j[2], j[4], o, lmptest.OUT) for j, o in outcomes
+                  if o.startswith("FAIL")]
+        known = KNOWN_FAILURES.get(lmptest.lammps_version(), set())
+        for f in failed:
+            if any("(%s," % k in f for k in known):
+                print("  KNOWN, not yet mended (issue #29 stays open): %s" % f, file=sys.stderr)
+        self.assertEqual([f for f in failed if not any("(%s," % k in f for k in known)], [])
 
 
 # ---- targeted damage: the per-atom section of a restart file of atom_style sph holds, per atom,

@@ -84,8 +84,16 @@ def registered_styles():
     if names:
         out.append(("atom_style", names[0], names[1] if len(names) > 1 else None))
     for cmd in re.findall(r"command_map\)\[\"([^\"]+)\"\]", src):
+        if cmd in WRAPPED_LAMMPS_COMMANDS:
+            continue
         out.append(("command", cmd, None))
     return out
+
+
+# LAMMPS' own commands that register.cpp replaces by a wrapper with the same syntax (checks
+# before and after LAMMPS' code runs): not lammps-dmp commands, so no page of their own; the
+# page named here says what the wrapper adds
+WRAPPED_LAMMPS_COMMANDS = {"read_restart": "reliability.md"}
 
 
 def page_of(kind, name):
@@ -304,6 +312,9 @@ class DocPages(unittest.TestCase):
                                   "doc/%s does not name the alias %s" % (page, alias))
         for page in EXTRA_PAGES:
             self.assertIn(page, have)
+        for cmd, page in WRAPPED_LAMMPS_COMMANDS.items():
+            with open(os.path.join(DOC, page)) as fh:
+                self.assertIn("`%s`" % cmd, fh.read(), "doc/%s does not say what the %s wrapper adds" % (page, cmd))
         registered = {page_of(k, n) for k, n, _ in styles}
         self.assertEqual(PENDING - registered, set(), "PENDING names pages of styles that are not registered")
 

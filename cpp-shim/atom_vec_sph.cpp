@@ -22,9 +22,14 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <vector>
 
 using namespace LAMMPS_NS;
 using namespace dmp;
+
+// what a restart file holds of an atom of this style after LAMMPS' fixed part (x, id, type,
+// mask, image, v); the record walk of read_restart below reads the same list
+static const char *const SPH_RESTART_FIELDS = "rho esph cv vest";
 
 AtomVecSPH::AtomVecSPH(LAMMPS *lmp) :
     AtomVec(lmp), rho(nullptr), drho(nullptr), esph(nullptr), desph(nullptr), cv(nullptr), vest(nullptr), read_from(-1)
@@ -48,7 +53,7 @@ AtomVecSPH::AtomVecSPH(LAMMPS *lmp) :
   compat::set_fields(fields_border, "rho esph cv vest");
   compat::set_fields(fields_border_vel, "rho esph cv vest");
   compat::set_fields(fields_exchange, "rho esph cv vest");
-  compat::set_fields(fields_restart, "rho esph cv vest");
+  compat::set_fields(fields_restart, SPH_RESTART_FIELDS);
   compat::set_fields(fields_create, "rho esph cv vest desph drho");
   // data file "Atoms" line: atom-ID atom-type rho esph cv x y z
   compat::set_fields(fields_data_atom, "id type rho esph cv x");
@@ -293,12 +298,285 @@ void AtomVecSPH::pack_property_atom(int index, double *buf, int nvalues, int gro
 }
 
 namespace {
-// The per-atom records of a restart file written as one file (no '%' or '*' in its name),
-// checked on rank 0 before LAMMPS reads them: read_restart steps over the records of atoms
-// outside a rank's sub-domain by the length each record gives in its first double, and a
-// damaged length there never ends that loop (or reads out of bounds). The section is where a
-// chain of [PERPROC flag][n][n doubles] chunks ends at LAMMPS' closing magic string; a file
-// where no such chain is found is left to LAMMPS' own checks. Returns "" or what is wrong.
+// ---- the per-atom records of a restart file, checked on rank 0 before LAMMPS reads them ----
+//
+// A restart file is LAMMPS' magic string, an endian and a format-revision int, then a header of
+// [int flag][value] entries (flags of lmprestart.h, whose order LAMMPS keeps across versions),
+// ..., and at its end a chain of [PERPROC flag][n][n doubles] chunks of atom records before a
+// closing magic string. Each record is its length (a double), x, the atom ID, type, mask, image
+// (integers in the bits of a double), v, then the fields of the atom style in order
+// (AtomVec::pack_restart). read_restart steps over the records of atoms outside a rank's
+// sub-domain by the length each gives, and unpacks the others trusting their counts of bonds,
+// angles, ...: a damaged length never ends that loop, a damaged count writes past the atom's
+// rows of bond_type and bond_atom. Both are checked here first.
+
+// the fields a record holds after its fixed part for LAMMPS' molecular and charged styles (as
+// their AtomVecs list them, the same from 29 Sep 2021 to 4 Jul 2026) and for atom_style sph
+const std::string BOND_FIELDS = "molecule num_bond bond_type bond_atom";
+const std::string ANGLE_FIELDS = " num_angle angle_type angle_atom1 angle_atom2 angle_atom3";
+const std::string MOLECULAR_FIELDS = BOND_FIELDS + ANGLE_FIELDS +
+    " num_dihedral dihedral_type dihedral_atom1 dihedral_atom2 dihedral_atom3 dihedral_atom4"
+    " num_improper improper_type improper_atom1 improper_atom2 improper_atom3 improper_atom4";
+const struct {
+  const char *style;
+  std::string fields;
+} STYLE_FIELDS[] = {{"atomic", ""},
+                    {"charge", "q"},
+                    {"bond", BOND_FIELDS},
+                    {"angle", BOND_FIELDS + ANGLE_FIELDS},
+                    {"molecular", MOLECULAR_FIELDS},
+                    {"full", "q " + MOLECULAR_FIELDS},
+                    {"sph", SPH_RESTART_FIELDS},
+                    {"meso", SPH_RESTART_FIELDS}};
+
+// One field of a record: `cols` values, or (cols == 0) a count of bonds, angles, ... bounded by
+// the header's per-atom maximum `max`, or (cols < 0) one value per unit of the count at `count`.
+struct RecordField {
+  std::string name;
+  int cols;
+  int count;
+  long long max;
+};
+
+// What the header tells of the records: their layout (`known` false when the header is not read
+// to its per-atom maxima or names a style not listed above), and the box (`box` false when not
+// read). Files whose header this walk cannot read are left to LAMMPS' checks.
+struct RecordLayout {
+  bool known = false;
+  std::vector<RecordField> fields;
+  bool box = false;
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0}, tilt[3] = {0, 0, 0};    // tilt: xy, xz, yz
+};
+
+class HeaderReader {
+ public:
+  HeaderReader(const std::vector<unsigned char> &d) : data(d) {}
+  bool ok() const { return good; }
+  template <class T> T get()
+  {
+    T v{};
+    if (pos + sizeof v > data.size()) {
+      good = false;
+      return v;
+    }
+    memcpy(&v, &data[pos], sizeof v);
+    pos += sizeof v;
+    return v;
+  }
+  std::string string()
+  {
+    int n = get<int>();
+    if (!good || n < 1 || (size_t) n > data.size() - pos) return good = false, std::string();
+    std::string s((const char *) &data[pos], (size_t) n - 1);
+    pos += (size_t) n;
+    return s;
+  }
+  void skip_vector(size_t each)
+  {
+    int n = get<int>();
+    if (!good || n < 0 || (size_t) n * each > data.size() - pos) good = false;
+    else pos += (size_t) n * each;
+  }
+  bool skip_magic()
+  {
+    const size_t n = strlen(MAGIC_STRING) + 1;
+    if (data.size() < n || memcmp(&data[0], MAGIC_STRING, n) != 0) return false;
+    pos = n;
+    get<int>();    // endian
+    get<int>();    // format revision
+    return good;
+  }
+
+ private:
+  const std::vector<unsigned char> &data;
+  size_t pos = 0;
+  bool good = true;
+};
+
+RecordLayout record_layout(const std::vector<unsigned char> &data)
+{
+  RecordLayout layout;
+  HeaderReader in(data);
+  if (!in.skip_magic()) return layout;
+  std::vector<std::string> styles;
+  long long per_atom[4] = {-1, -1, -1, -1};    // bonds, angles, dihedrals, impropers
+  bool have_style = false, have_lo = false, have_hi = false, have_yz = false;
+  // the header's entries up to the box's tilt factors, which LAMMPS writes after the atom style,
+  // the per-atom maxima and the box bounds; an entry this walk does not know ends it
+  bool known_entry = true;
+  while (in.ok() && known_entry && !have_yz) {
+    int flag = in.get<int>();
+    switch (flag) {
+      case VERSION:
+      case UNITS:
+        in.string();
+        break;
+      case SMALLINT:
+      case IMAGEINT:
+      case TAGINT:
+      case BIGINT:
+      case DIMENSION:
+      case NPROCS:
+      case NEWTON_PAIR:
+      case NEWTON_BOND:
+      case XPERIODIC:
+      case YPERIODIC:
+      case ZPERIODIC:
+      case NTYPES:
+      case NBONDTYPES:
+      case NANGLETYPES:
+      case NDIHEDRALTYPES:
+      case NIMPROPERTYPES:
+      case TRICLINIC:
+        in.get<int>();
+        break;
+      case NTIMESTEP:
+      case NATOMS:
+      case NBONDS:
+      case NANGLES:
+      case NDIHEDRALS:
+      case NIMPROPERS:
+        in.get<long long>();
+        break;
+      case PROCGRID:
+      case BOUNDARY:
+        in.skip_vector(sizeof(int));
+        break;
+      case BOUNDMIN:
+        in.skip_vector(sizeof(double));
+        break;
+      case ATOM_STYLE: {
+        std::string style = in.string();
+        int nargs = in.get<int>();
+        std::vector<std::string> args;
+        for (int k = 0; k < nargs && in.ok(); k++) args.push_back(in.string());
+        if (style == "hybrid") styles = args;
+        else styles = {style};
+        have_style = true;
+        break;
+      }
+      case BOND_PER_ATOM:
+      case ANGLE_PER_ATOM:
+      case DIHEDRAL_PER_ATOM:
+      case IMPROPER_PER_ATOM:
+        per_atom[flag == BOND_PER_ATOM ? 0 : flag == ANGLE_PER_ATOM ? 1 : flag == DIHEDRAL_PER_ATOM ? 2 : 3] =
+            in.get<int>();
+        break;
+      case BOXLO:
+      case BOXHI: {
+        double *to = flag == BOXLO ? layout.lo : layout.hi;
+        if (in.get<int>() != 3) return layout;
+        for (int d = 0; d < 3; d++) to[d] = in.get<double>();
+        (flag == BOXLO ? have_lo : have_hi) = true;
+        break;
+      }
+      case XY:
+      case XZ:
+      case YZ:
+        layout.tilt[flag == XY ? 0 : flag == XZ ? 1 : 2] = in.get<double>();
+        have_yz = flag == YZ;
+        break;
+      default:
+        known_entry = false;
+    }
+  }
+  if (!in.ok()) return layout;
+  layout.box = have_lo && have_hi;
+  for (int d = 0; d < 3; d++)
+    if (!(std::isfinite(layout.lo[d]) && std::isfinite(layout.hi[d]) && layout.lo[d] < layout.hi[d]))
+      layout.box = false;
+  if (!have_style) return layout;
+  // the fields of each (sub-)style in order, a field named twice kept at its first place (as
+  // AtomVecHybrid merges them)
+  std::vector<std::string> names;
+  for (const auto &s : styles) {
+    const std::string *list = nullptr;
+    for (const auto &e : STYLE_FIELDS)
+      if (s == e.style) list = &e.fields;
+    if (!list) return layout;
+    size_t b = 0;
+    while ((b = list->find_first_not_of(' ', b)) != std::string::npos) {
+      size_t e = list->find(' ', b);
+      std::string f = list->substr(b, e == std::string::npos ? std::string::npos : e - b);
+      if (std::find(names.begin(), names.end(), f) == names.end()) names.push_back(f);
+      b = e;
+    }
+  }
+  const char *const counted[4] = {"bond", "angle", "dihedral", "improper"};
+  int count_at[4] = {-1, -1, -1, -1};
+  std::vector<RecordField> fields;
+  for (const auto &f : names) {
+    RecordField field{f, 1, -1, 0};
+    if (f == "vest") field.cols = 3;
+    for (int c = 0; c < 4; c++) {
+      const std::string unit = counted[c];
+      if (f == "num_" + unit) {
+        field.cols = 0;
+        field.max = per_atom[c];
+        count_at[c] = (int) fields.size();
+      } else if (f.compare(0, unit.size() + 1, unit + "_") == 0) {
+        field.cols = -1;
+        field.count = count_at[c];
+      }
+    }
+    if (field.cols == 0 && field.max < 0) return layout;
+    if (field.cols < 0 && field.count < 0) return layout;
+    fields.push_back(field);
+  }
+  layout.fields = fields;
+  layout.known = true;
+  return layout;
+}
+
+// What is wrong with one atom record (`len` >= 11 values at `r`), or "" when its fields fit.
+std::string check_record(const double *r, size_t len, const RecordLayout &layout)
+{
+  long long id;
+  memcpy(&id, &r[4], sizeof id);
+  const std::string atom = "atom " + std::to_string(id);
+  // x and v: read_restart remaps x into a periodic box before anything else sees it, which turns
+  // a NaN into the box's lower bound (LAMMPS 4 Feb 2025 and later always; 29 Sep 2021 on request)
+  const int at[6] = {1, 2, 3, 8, 9, 10};
+  for (int c = 0; c < 6; c++)
+    if (!std::isfinite(r[at[c]]))
+      return atom + " has " + (c < 3 ? "x[" : "v[") + "xyz"[c % 3] + "] = " + num(r[at[c]]) + " (must be finite)";
+  // x within a box length of the box: LAMMPS writes atoms inside it (write_restart) or at most a
+  // neighbour skin outside (the restart command during a run), and read_restart's remap steps a
+  // periodic coordinate back by one box length at a time, which for x far outside never ends
+  if (layout.box) {
+    const double xy = layout.tilt[0], xz = layout.tilt[1], yz = layout.tilt[2];
+    const double slack[3] = {std::fabs(xy) + std::fabs(xz), std::fabs(yz), 0.0};
+    for (int d = 0; d < 3; d++) {
+      double len = layout.hi[d] - layout.lo[d] + slack[d];
+      if (!(r[1 + d] >= layout.lo[d] - len && r[1 + d] <= layout.hi[d] + len))
+        return atom + " has x[" + "xyz"[d] + "] = " + num(r[1 + d]) + ", more than a box length outside the file's box (" +
+            num(layout.lo[d]) + " to " + num(layout.hi[d]) + ")";
+    }
+  }
+  if (!layout.known) return "";
+  std::vector<long long> counts(layout.fields.size(), 0);
+  size_t m = 11;
+  for (size_t k = 0; k < layout.fields.size(); k++) {
+    const RecordField &f = layout.fields[k];
+    size_t n = f.cols > 0 ? (size_t) f.cols : f.cols == 0 ? 1 : (size_t) counts[f.count];
+    if (m + n > len)
+      return atom + "'s record (" + std::to_string(len) + " values) ends before its field " + f.name + " (values " +
+          std::to_string(m) + " to " + std::to_string(m + n - 1) + ")";
+    if (f.cols == 0) {
+      long long c;
+      memcpy(&c, &r[m], sizeof c);
+      if (c < 0 || c > f.max)
+        return atom + " has " + f.name + " = " + std::to_string(c) + ", outside 0 to the file's " + std::to_string(f.max) +
+            " per atom";
+      counts[k] = c;
+    }
+    m += n;
+  }
+  return "";
+}
+
+// The record walk: "" or what is wrong, naming the record or the atom. A file written as many
+// (a '%' or '*' in its name), or where no chain of chunks is found, is left to LAMMPS' checks.
 std::string check_restart_records(const char *file)
 {
   if (strchr(file, '%') || strchr(file, '*')) return "";
@@ -326,6 +604,7 @@ std::string check_restart_records(const char *file)
     }
     if (p > o && size - p <= tail) start = o, end = p;
   }
+  const RecordLayout layout = record_layout(data);
   int nchunk = 0;
   for (size_t p = start; p < end; nchunk++) {
     size_t n = int_at(p + 4), m = 0;
@@ -333,25 +612,14 @@ std::string check_restart_records(const char *file)
     for (int record = 0; m < n; record++) {
       double len;
       memcpy(&len, buf + 8 * m, sizeof len);
-      if (!(len >= 1.0 && len <= (double) (n - m) && len == std::floor(len)))
+      if (!(len >= 11.0 && len <= (double) (n - m) && len == std::floor(len)))
         return "atom record " + std::to_string(record) + " of per-atom chunk " + std::to_string(nchunk) +
-            " (file offset " + std::to_string(p + 8 + 8 * m) + ") gives its length as " + num(len) + " of the " +
-            std::to_string(n - m) + " values left in the chunk";
-      // every record opens with x (3 doubles), the atom ID, type, mask, image (integers in the
-      // bits of a double) and v (3 doubles): x and v are checked here, because read_restart
-      // remaps x into a periodic box before anything else sees it, which turns a NaN into the
-      // box's lower bound (LAMMPS 4 Feb 2025 and later remap always; 29 Sep 2021 only on request)
-      if (len >= 11.0) {
-        double r[11];
-        memcpy(r, buf + 8 * m, sizeof r);
-        long long id;
-        memcpy(&id, &r[4], sizeof id);
-        const int at[6] = {1, 2, 3, 8, 9, 10};
-        for (int c = 0; c < 6; c++)
-          if (!std::isfinite(r[at[c]]))
-            return "atom " + std::to_string(id) + " has " + (c < 3 ? "x[" : "v[") + "xyz"[c % 3] + "] = " +
-                num(r[at[c]]) + " (must be finite)";
-      }
+            " (file offset " + std::to_string(p + 8 + 8 * m) + ") gives its length as " + num(len) +
+            " (a record holds at least 11 values, at most the " + std::to_string(n - m) + " left in the chunk)";
+      std::vector<double> r((size_t) len);
+      memcpy(r.data(), buf + 8 * m, 8 * (size_t) len);
+      std::string why = check_record(r.data(), (size_t) len, layout);
+      if (!why.empty()) return why;
       m += (size_t) len;
     }
     p += 8 + 8 * n;

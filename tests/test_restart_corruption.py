@@ -26,9 +26,10 @@ Before the fix of issue #29 (main at c8ed8bf) these 48 cases gave 5 segmentation
 special-list build and bond_style kv's init on damaged bonds and types) and 1 hang (LAMMPS'
 read_restart stepping over records by a damaged length field on 2 ranks).
 
-Beside the random cases, targeted ones: an atom's type, a position, a density and velocity
-replaced in the file name the atom, the field, the value and the file; a digit of the
-viscosity section changed is caught by that section's checksum.
+Beside the random cases, targeted ones, for atom_style sph and hybrid sph bond: an atom's type,
+a position (not finite, or far outside the box), a velocity and a bond count replaced in the
+file name the atom, the field, the value and the file; a digit of the viscosity section changed
+is caught by that section's checksum (tests/test_restart.py).
 
 Run from the repository root:  /usr/bin/python3 -m unittest tests.test_restart_corruption -v
 """
@@ -58,15 +59,16 @@ TIMEOUT = 40  # seconds per case; a healthy case takes one or two
 POOL = ThreadPoolExecutor(max_workers=2)
 
 # Families whose damaged restarts still end in a signal or a hang on a LAMMPS version, printed but
-# not asserted until they are mended. LAMMPS 4 Feb 2025 (Debian 13), seed 29: a kv-bond restart
-# with 16 bytes changed segfaults on 1 rank (case 26) and one hangs on 2 ranks (case 6), where
-# 29 Sep 2021 and 4 Jul 2026 end every case in an ERROR or a run (found 2026-12-20, not debugged).
-KNOWN_FAILURES = {20250204: {"bond-kv-in-sph-liquid"}}
+# not asserted until they are mended (none now). Until 2026-12-20 on LAMMPS 4 Feb 2025, seed 29:
+# kv-bond restarts with a damaged bond count (case 26 segfaulted in AtomVec::unpack_restart on 1
+# rank, case 6 hung on 2); the record walk now reads each record's counts against the header.
+KNOWN_FAILURES = {}
 
 # the checks that catch damage, by the text of their ERROR line (first match wins)
 CHECKS = [
     ("read_restart record walk (record length field)", r"read_restart \S+: atom record"),
-    ("read_restart record walk (x, v finite)", r"read_restart \S+: atom \d+ has [xv]\["),
+    ("read_restart record walk (x, v finite; x near the box)", r"read_restart \S+: atom \d+ has [xv]\["),
+    ("read_restart record walk (bond counts, record fields)", r"read_restart \S+: atom \d+ (has num_|'s record)"),
     ("atom_style sph read check (type, non-finite field, position, mass)", r"atom_style sph: read_restart"),
     ("viscosity section check", r"viscosity: the restart file's viscosity laws"),
     ("LAMMPS: file ends early", r"Unexpected end of|end of restart file|Unexpected end"),
@@ -163,7 +165,7 @@ class RandomDamage(unittest.TestCase):
         for o, c in counts.most_common():
             print("  %5d  %s" % (c, o), file=sys.stderr)
         for case in FAMILIES:
-            print("  %s: %s" % (case, ", ".join("%s %d" % (o[:24], c) for (f, o), c in sorted(per_family.items())
+            print("  %s: %s" % (case, ", ".join("%s %d" % (o[:48], c) for (f, o), c in sorted(per_family.items())
                                                if f == case)), file=sys.stderr)
         failed = ["case %d (%s, %d ranks, %s): %s, in %s" % (j[0], j[1], j[2], j[4], o, lmptest.OUT) for j, o in outcomes
                   if o.startswith("FAIL")]
@@ -174,21 +176,23 @@ class RandomDamage(unittest.TestCase):
         self.assertEqual([f for f in failed if not any("(%s," % k in f for k in known)], [])
 
 
-# ---- targeted damage: the per-atom section of a restart file of atom_style sph holds, per atom,
-# its record length, x (3 doubles), tag, type, mask, image (integers stored in the bits of a
-# double), v (3 doubles), then rho, esph, cv, vest (AtomVec::pack_restart). An atom's record is found by its x, v (read from a data file written
-# beside the restart), so that one value can be replaced.
-
-TARGET_CASE = "taitwater"
+# ---- targeted damage: the per-atom section of a restart file holds, per atom, its record length,
+# x (3 doubles), tag, type, mask, image (integers stored in the bits of a double), v (3 doubles),
+# then the fields of the atom style (AtomVec::pack_restart): for atom_style sph rho, esph, cv,
+# vest; for hybrid sph bond these and then molecule, num_bond, bond_type[num_bond],
+# bond_atom[num_bond]. An atom's record is found by its x (from a dump written beside the
+# restart), so that one value can be replaced.
 
 
 class TargetedDamage(unittest.TestCase):
+    CASE = "taitwater"
+
     @classmethod
     def setUpClass(cls):
-        deck = writer_deck(TARGET_CASE).replace("write_restart base.restart\n",
+        deck = writer_deck(cls.CASE).replace("write_restart base.restart\n",
                                                 "write_restart base.restart\nwrite_dump all custom atoms.dump id type "
                                                 "x y z vx vy vz modify format float %.17g\n")
-        r = lmptest.run(deck, cwd=lmptest.workdir("corrupt-targeted-base"))
+        r = lmptest.run(deck, cwd=lmptest.workdir("corrupt-targeted-base-" + cls.CASE))
         assert r.rc == 0, r.output[-3000:]
         with open(r.path("base.restart"), "rb") as fh:
             cls.base = fh.read()
@@ -203,7 +207,7 @@ class TargetedDamage(unittest.TestCase):
         return at
 
     def read_with(self, data, np=1):
-        r = run_damaged(TARGET_CASE, data, np, "targeted")
+        r = run_damaged(self.CASE, data, np, "targeted-" + self.CASE)
         self.assertIsNotNone(r, "hang")
         self.assertEqual(r.rc, 1, r.output[-3000:])
         self.assertEqual(len(set(r.errors())), 1, r.errors())
@@ -232,6 +236,17 @@ class TargetedDamage(unittest.TestCase):
             err = self.read_with(self.replace(at + 64, float("nan")), np)
             self.assertIn("read_restart damaged.restart: atom %d has v[y] = nan (must be finite)" % tag, err)
 
+    def test_position_far_outside_the_box_is_named(self):
+        # read_restart's remap steps a periodic coordinate back by a box length at a time: for
+        # x = 1e300 that never ends (a hang on 2 ranks on LAMMPS 4 Feb 2025 before this check)
+        k = 9
+        at = self.record(k)
+        tag = int(self.atoms["id"][k])
+        for np in (1, 2):
+            err = self.read_with(self.replace(at + 8, 1e300), np)
+            self.assertRegex(err, r"read_restart damaged.restart: atom %d has x\[y\] = %s, more than a box length "
+                                  r"outside the file's box \(\S+ to \S+\)" % (tag, re.escape("%.17g" % 1e300)))
+
     def test_non_finite_position_is_named_before_lammps_remaps_it(self):
         # read_restart remaps x into a periodic box as it unpacks (always since 2022), which turns
         # a NaN into the box's lower bound: the record walk before it names the atom
@@ -241,3 +256,22 @@ class TargetedDamage(unittest.TestCase):
         for np in (1, 2):
             err = self.read_with(self.replace(at, float("nan")), np)
             self.assertIn("read_restart damaged.restart: atom %d has x[x] = nan (must be finite)" % tag, err)
+
+
+class TargetedBondDamage(TargetedDamage):
+    """A damaged bond count: LAMMPS unpacks as many bonds as the record says, past the atom's rows
+    of bond_type and bond_atom (a segfault on LAMMPS 4 Feb 2025 before the record walk knew it)."""
+    CASE = "bond-kv-in-sph-liquid"
+    NUM_BOND = 17 * 8  # bytes from x: x[3] tag type mask image v[3] rho esph cv vest[3] molecule
+
+    def test_bond_count_beyond_the_files_maximum_is_named(self):
+        k = 5
+        at = self.record(k)
+        tag = int(self.atoms["id"][k])
+        nbond = struct.unpack("<q", self.base[at + self.NUM_BOND:at + self.NUM_BOND + 8])[0]
+        self.assertTrue(0 <= nbond <= 4, "atom %d's num_bond read as %d: the record layout moved" % (tag, nbond))
+        for np in (1, 2):
+            for bad in (1000, -1):
+                err = self.read_with(self.replace(at + self.NUM_BOND, bad, "<q"), np)
+                self.assertRegex(err, r"read_restart damaged.restart: atom %d has num_bond = %d, outside 0 to the "
+                                      r"file's \d+ per atom" % (tag, bad))

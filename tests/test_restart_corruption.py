@@ -29,7 +29,7 @@ read_restart stepping over records by a damaged length field on 2 ranks).
 Beside the random cases, targeted ones, for atom_style sph and hybrid sph bond: an atom's type,
 a position (not finite, or far outside the box), a velocity and a bond count replaced in the
 file name the atom, the field, the value and the file; a digit of the viscosity section changed
-is caught by that section's checksum (tests/test_restart.py).
+is caught by that section's checksum (every one-byte change: rust/sph/viscosity/tests.rs).
 
 Run from the repository root:  /usr/bin/python3 -m unittest tests.test_restart_corruption -v
 """

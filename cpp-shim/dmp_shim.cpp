@@ -200,7 +200,12 @@ void check_outcome(LAMMPS *lmp, bool ok, const DmpError &err, bool same_everywhe
 void report_dt_check(LAMMPS *lmp, int outcome, const DmpError &warning, const DmpError &err)
 {
   check_outcome(lmp, outcome >= 0, err);
-  if (outcome == 1 && lmp->comm->me == 0) lmp->error->warning(FLERR, warning.text);
+  if (outcome != 1 || lmp->comm->me != 0) return;
+  // one WARNING line per line of the text (a style may give two warnings at once)
+  const char *line = warning.text;
+  for (const char *nl; (nl = strchr(line, '\n')) != nullptr; line = nl + 1)
+    lmp->error->warning(FLERR, std::string(line, nl - line));
+  lmp->error->warning(FLERR, line);
 }
 
 // ---------------------------------------------------------------------------------------

@@ -3,7 +3,8 @@
 * pair_style hybrid/overlay with sph/rhosum listed after a style that reads the density;
 * atoms whose rho and esph two SPH fixes integrate (fix sph + fix sph/stationary);
 * time steps beyond the scene's limits (acoustic, viscous, heat diffusion, kv bonds);
-* viscosity laws that read_restart did not restore.
+* viscosity laws that read_restart did not restore;
+* two fluids in contact with densities further apart than the force styles carry (issue #28).
 
 Each test also runs the deck written as meant and checks that it stays silent.
 
@@ -61,6 +62,51 @@ run             2
         r = run_ok(self, self.DECK.format(styles="sph/rhosum 1 sph/taitwater"), "first")
         self.assertEqual([l for l in warnings(r) if "sph/rhosum" in l], [])
 
+
+
+class DensityRatio(unittest.TestCase):
+    """Two types in contact whose densities are further apart than 2.5:1 (doc/conventions.md:
+    2:1 holds, 3:1 is 9 % off) get one warning, naming the types, the densities and the ratio."""
+    DECK = BOX_2D + """
+set             type 2 sph/rho {rho2}
+pair_style      sph/taitwater
+pair_coeff      1 1 1.0 1.0 0.1 1.5
+pair_coeff      2 2 {rho2} 1.0 0.1 1.5
+pair_coeff      1 2 1.0 1.0 0.1 1.5
+fix             1 all sph
+fix             2 all enforce2d
+timestep        0.001
+run             2
+run             2
+"""
+
+    def ratio_warnings(self, rho2, np=1):
+        r = run_ok(self, self.DECK.format(rho2=rho2), "ratio-%s-np%d" % (rho2, np), np=np)
+        return [l for l in warnings(r) if "interact with densities" in l]
+
+    def test_three_to_one_is_named_once(self):
+        for np in (1, 2):
+            w = self.ratio_warnings(3.0, np)
+            self.assertEqual(len(w), 1, w)
+            self.assertIn("pair_style sph/taitwater: atom types 1 and 2 interact with densities 1 and 3 (smallest "
+                          "of each type at the start of the run), a ratio of 3:1", w[0])
+            self.assertIn("doc/conventions.md", w[0])
+
+    def test_light_over_heavy_counts_the_same(self):
+        w = self.ratio_warnings(0.001)
+        self.assertEqual(len(w), 1, w)
+        self.assertIn("densities 1 and 0.001 (smallest of each type at the start of the run), a ratio of 1000:1", w[0])
+
+    def test_two_to_one_and_no_contact_stay_silent(self):
+        self.assertEqual(self.ratio_warnings(2.0), [])
+        # the same densities, but types 1 and 2 do not interact (no 1-2 coefficients): silent
+        deck = self.DECK.format(rho2=3.0).replace("pair_coeff      1 2 1.0 1.0 0.1 1.5\n", "")
+        deck = deck.replace("pair_style      sph/taitwater", "pair_style      hybrid/overlay sph/taitwater zero 1.5")
+        deck = deck.replace("pair_coeff      1 1 ", "pair_coeff      1 1 sph/taitwater ")
+        deck = deck.replace("pair_coeff      2 2 ", "pair_coeff      2 2 sph/taitwater ") + ""
+        deck = deck.replace("fix             1 all sph", "pair_coeff      1 2 zero\nfix             1 all sph")
+        r = run_ok(self, deck, "ratio-no-contact")
+        self.assertEqual([l for l in warnings(r) if "interact with densities" in l], [])
 
 
 class DoubleIntegration(unittest.TestCase):

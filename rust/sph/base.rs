@@ -121,11 +121,13 @@ pub struct Base {
     acoustic: Option<(f64, Limit)>,
     /// the last time-step warning given (so that each is given once)
     warned: Option<String>,
+    /// the last density-ratio warning given
+    warned_ratio: Option<String>,
 }
 
 impl Base {
     pub fn new(label: String) -> Self {
-        Base { label, table: TypeTable::default(), kernel: KernelKind::Lucy, acoustic: None, warned: None }
+        Base { label, table: TypeTable::default(), kernel: KernelKind::Lucy, acoustic: None, warned: None, warned_ratio: None }
     }
 
     /// The cutoff of a type pair, for LAMMPS' `init_one`.
@@ -283,6 +285,49 @@ impl Base {
             return None;
         }
         self.warned = Some(w.clone());
+        Some(w)
+    }
+}
+
+/// Two types that interact with a ratio of densities beyond this get a warning at `run`: the
+/// formulation of the force styles carries 2:1, and at 3:1 the light density is 9 % off (the
+/// measurements of doc/conventions.md, "Density ratio between two fluids").
+pub const DENSITY_RATIO_WARNING: f64 = 2.5;
+
+impl Base {
+    /// The warning at `run` for two types that interact with densities further apart than
+    /// [`DENSITY_RATIO_WARNING`] (global per-type `stats`, whose second column is −ρ_min: the
+    /// smallest density of each type's atoms), the largest such ratio; given once per distinct
+    /// warning.
+    pub(super) fn density_ratio_check(&mut self, stats: &[[f64; 3]]) -> Option<String> {
+        let mut worst: Option<(f64, usize, usize, f64, f64)> = None;
+        for (i, j, _) in self.table.set_pairs() {
+            let (Some(si), Some(sj)) = (stats.get(i), stats.get(j)) else { continue };
+            let (ri, rj) = (-si[1], -sj[1]);
+            if i == j || !(ri > 0.0 && rj > 0.0 && ri.is_finite() && rj.is_finite()) {
+                continue;
+            }
+            let ratio = ri.max(rj) / ri.min(rj);
+            if ratio > worst.map_or(DENSITY_RATIO_WARNING, |w| w.0) {
+                worst = Some((ratio, i, j, ri, rj));
+            }
+        }
+        let (ratio, i, j, ri, rj) = worst?;
+        let g6 = timestep::g6;
+        let w = format!(
+            "{}: atom types {i} and {j} interact with densities {} and {} (smallest of each type at the start of the \
+             run), a ratio of {}:1; this style's SPH formulation carries 2:1, is 9 % off at 3:1, needs a ten times \
+             smaller time step at 5:1 and 10:1 (43 % off) and fails from 20:1 on (doc/conventions.md, \
+             \"Density ratio between two fluids\")",
+            self.label,
+            g6(ri),
+            g6(rj),
+            g6(ratio)
+        );
+        if self.warned_ratio.as_deref() == Some(w.as_str()) {
+            return None;
+        }
+        self.warned_ratio = Some(w.clone());
         Some(w)
     }
 }

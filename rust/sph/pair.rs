@@ -10,7 +10,7 @@
 pub use super::base::VirialRequest;
 use super::base::{Needs, PairStyle};
 use super::kernel::KernelKind;
-use super::timestep::Limit;
+use super::timestep::{Limit, LimitKind};
 use super::viscosity::ViscosityRules;
 use super::{NeighborList, Particles, Rates};
 use crate::args::{Result, UserError};
@@ -137,10 +137,20 @@ impl SphPair {
     /// The time-step check at `run`: the warning to give (once per distinct warning) when `dt`
     /// exceeds a limit of [`Self::dt_limits`]; keeps the acoustic limit for the ρ ≤ 0 error.
     /// `dt` ≤ 0: the time step is not known (a fix such as `fix dt/reset` sets it): no check.
+    /// A style with an acoustic limit (a force style) also warns, once, when two types interact
+    /// with densities too far apart for its formulation ([`super::base::DENSITY_RATIO_WARNING`]);
+    /// the two warnings are then one line each.
     pub fn dt_check(&mut self, stats: &[[f64; 3]], dt: f64, three_d: bool) -> Option<String> {
         each_style!(&mut self.0, s => {
-            let limits = if dt > 0.0 { s.dt_limits(stats, three_d) } else { Vec::new() };
-            s.base_mut().dt_check(&limits, dt)
+            let limits = s.dt_limits(stats, three_d);
+            let fluid = limits.iter().any(|l| l.kind == LimitKind::Acoustic);
+            let limits = if dt > 0.0 { limits } else { Vec::new() };
+            let step = s.base_mut().dt_check(&limits, dt);
+            let ratio = if fluid { s.base_mut().density_ratio_check(stats) } else { None };
+            match (step, ratio) {
+                (Some(a), Some(b)) => Some(a + "\n" + &b),
+                (a, b) => a.or(b),
+            }
         })
     }
 

@@ -108,6 +108,25 @@ impl<'a> Args<'a> {
         }
     }
 
+    /// [`Self::real`] for a coefficient the pair loops multiply into every force (a kernel
+    /// support, a viscosity, a diffusivity): also 0 or of a magnitude within [`MAGNITUDE`], so
+    /// that a value far beyond any scene is refused here rather than overflowing at step 0.
+    pub fn coefficient(&self, k: usize, name: &str, bound: Bound) -> Result<f64> {
+        let v = self.real(k, name, bound)?;
+        if within_magnitude(v) {
+            return Ok(v);
+        }
+        Err(self.error(format!(
+            "{} argument {} ({}) must be 0 or of magnitude {:e} to {:e} (beyond it the pair loops can overflow), got '{}'",
+            self.command,
+            k + 1,
+            name,
+            MAGNITUDE.0,
+            MAGNITUDE.1,
+            self.word(k)
+        )))
+    }
+
     /// An integer at position `k` with `lo <= value`.
     pub fn integer(&self, k: usize, name: &str, lo: i64) -> Result<i64> {
         let w = self.word(k);
@@ -148,6 +167,15 @@ impl<'a> Args<'a> {
             ))
         })
     }
+}
+
+/// The magnitudes a coefficient ([`Args::coefficient`]) may have besides 0: the range in which
+/// lammps-dmp's loops are known not to overflow (doc/reliability.md).
+pub const MAGNITUDE: (f64, f64) = (1e-100, 1e100);
+
+/// Whether `v` is 0 or of a magnitude within [`MAGNITUDE`].
+pub fn within_magnitude(v: f64) -> bool {
+    v == 0.0 || (MAGNITUDE.0..=MAGNITUDE.1).contains(&v.abs())
 }
 
 /// A finite floating-point number in the syntax LAMMPS accepts (no `inf`/`nan`, no hex).

@@ -353,6 +353,14 @@ pub struct ScenePair {
 pub fn parse_kernel(a: &Args, words: &[&str], fixed: &[&str], default: KernelKind) -> Result<KernelKind> {
     let standard = default.name();
     let n = fixed.len();
+    let given: Vec<usize> = (n..words.len()).filter(|&k| words[k] == "kernel").collect();
+    if let [first, second, ..] = given[..] {
+        return Err(a.error(format!(
+            "pair_style keyword 'kernel' is given twice (arguments {} and {}): give it once",
+            first + 1,
+            second + 1
+        )));
+    }
     if words.len() != n && words.len() != n + 2 {
         let syntax = fixed.iter().map(|s| s.to_string()).chain([format!("[kernel {standard}|wendland]")]);
         return Err(a.error(format!(
@@ -449,7 +457,7 @@ impl TypeTable {
         }
         let i = args.type_range(0, "I", self.n)?;
         let j = args.type_range(1, "J", self.n)?;
-        let h = args.real(h_index, "h", Bound::Positive)?;
+        let h = args.coefficient(h_index, "h", Bound::Positive)?;
         let (transport, per_type) = parse(&args)?;
         // I ranges above J set nothing: say so before anything is changed
         if !(i.0..=i.1).any(|t| j.0.max(t) <= j.1) {

@@ -35,7 +35,7 @@ impl PairStyle for HeatConduction {
 
     fn coeff(&mut self, ntypes: usize, words: &[&str], setflag: &mut [i32]) -> Result<()> {
         let b = &mut self.base;
-        let parse = |a: &crate::args::Args| Ok((a.real(2, "D", Bound::NonNegative)?, None::<()>));
+        let parse = |a: &crate::args::Args| Ok((a.coefficient(2, "D", Bound::NonNegative)?, None::<()>));
         b.table.coeff(&b.label, &["I", "J", "D", "h"], 3, ntypes, words, setflag, parse)?;
         Ok(())
     }

@@ -30,7 +30,7 @@ impl EquationOfState for IdealGasEos {
     const WORDS: &'static [&'static str] = &["I", "J", "viscosity", "h"];
 
     fn parse(a: &Args) -> Result<(f64, Option<()>)> {
-        Ok((a.real(2, "viscosity", Bound::NonNegative)?, None))
+        Ok((a.coefficient(2, "viscosity", Bound::NonNegative)?, None))
     }
 
     #[inline(always)]

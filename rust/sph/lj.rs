@@ -58,7 +58,7 @@ impl EquationOfState for LjEos {
     const LONG_RANGE_CORRECTION: Option<fn(f64) -> f64> = Some(lennard_jones_lrc);
 
     fn parse(a: &Args) -> Result<(f64, Option<()>)> {
-        Ok((a.real(2, "viscosity", Bound::NonNegative)?, None))
+        Ok((a.coefficient(2, "viscosity", Bound::NonNegative)?, None))
     }
 
     #[inline(always)]

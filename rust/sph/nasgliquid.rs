@@ -80,7 +80,7 @@ impl EquationOfState for NasgEos {
 
     fn parse(a: &Args) -> Result<(f64, Option<NasgCoeffs>)> {
         let c0 = a.real(2, "c0", Bound::NonNegative)?;
-        let alpha = a.real(3, "alpha", Bound::NonNegative)?;
+        let alpha = a.coefficient(3, "alpha", Bound::NonNegative)?;
         let n = NasgParams {
             cp: a.real(5, "Cp", Bound::Positive)?,
             cv: a.real(6, "Cv", Bound::Positive)?,

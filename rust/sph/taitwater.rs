@@ -44,7 +44,7 @@ impl EquationOfState for TaitEos {
     fn parse(a: &Args) -> Result<(f64, Option<TaitCoeffs>)> {
         let rho0 = a.real(2, "rho0", Bound::Positive)?;
         let c0 = a.real(3, "c0", Bound::NonNegative)?;
-        let visc = a.real(4, "viscosity", Bound::NonNegative)?;
+        let visc = a.coefficient(4, "viscosity", Bound::NonNegative)?;
         let b = tait_b(rho0, c0);
         if !b.is_finite() {
             return Err(a.error(format!(

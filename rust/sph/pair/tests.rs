@@ -54,6 +54,10 @@ fn kernel_keyword() {
         let e = p.settings(&with(&["kernal", "wendland"])).unwrap_err().0;
         assert!(e.contains("unknown keyword 'kernal' (expected kernel)"), "{e}");
         assert!(e.starts_with(&format!("pair_style {}:", kind.name())), "{e}");
+        // given twice: named as such, not as a wrong count of arguments
+        let e = p.settings(&with(&["kernel", "wendland", "kernel", standard])).unwrap_err().0;
+        let (a, b) = (lead.len() + 1, lead.len() + 3);
+        assert!(e.contains(&format!("keyword 'kernel' is given twice (arguments {a} and {b}): give it once")), "{e}");
     }
 }
 #[test]

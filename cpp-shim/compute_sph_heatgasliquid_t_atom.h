@@ -19,7 +19,7 @@ class ComputeSPHHeatGasLiquidTAtom : public LAMMPS_NS::Compute {
  private:
   int nmax;
   double *temperature;
-  DmpHeatGasLiquid *heatgasliquid_core();
+  DmpPair *heatgasliquid_core();
 };
 
 LAMMPS_NS::Compute *create_compute_sph_heatgasliquid_t_atom(LAMMPS_NS::LAMMPS *, int, char **);

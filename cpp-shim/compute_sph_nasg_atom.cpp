@@ -1,13 +1,12 @@
-// lammps-dmp: plumbing of compute sph/nasg/atom; the values come from rust/sph/pair.rs.
+// lammps-dmp: plumbing of compute sph/nasg/atom; the values come from the pair style's
+// equation of state (rust/sph/force.rs, rust/sph/nasgliquid.rs).
 #include "compute_sph_nasg_atom.h"
 
 #include "dmp_shim.h"
 
 #include "atom.h"
 #include "error.h"
-#include "force.h"
 #include "memory.h"
-#include "pair.h"
 #include "update.h"
 
 #include <string>
@@ -31,17 +30,10 @@ ComputeSPHNasgAtom::~ComputeSPHNasgAtom()
   memory->destroy(values);
 }
 
-// the Rust core of the sph/nasgliquid style in use (alone or as a hybrid sub-style), looked up
-// at every use: the deck may have replaced the pair style since the last run
+// the Rust core of the pair style in use whose equation of state has a temperature
 DmpPair *ComputeSPHNasgAtom::nasg_pair()
 {
-  Pair *pair = force->pair_match("sph/nasgliquid", 0);
-  int dim = 0;
-  void *core = pair ? pair->extract("dmp_pair", dim) : nullptr;
-  if (!core)
-    error->all(FLERR, std::string(LABEL) + " requires pair_style sph/nasgliquid (alone, or once in pair_style hybrid), " +
-                          "whose coefficients it uses");
-  return static_cast<DmpPair *>(core);
+  return pair_serving(lmp, LABEL, DmpPairCompute_NasgAtom, "coefficients");
 }
 
 void ComputeSPHNasgAtom::init()

@@ -67,6 +67,21 @@ typedef enum DmpSphField {
 } DmpSphField;
 
 /**
+ * The per-atom computes that read a pair style's coefficients, and so apply only to the styles
+ * that have what they read ([`SphPair::serves`]). Crosses the C ABI as `DmpPairCompute`.
+ */
+typedef enum DmpPairCompute {
+  /**
+   * `compute sph/nasg/atom`: an equation of state with a temperature ([`SphPair::nasg_state`])
+   */
+  DmpPairCompute_NasgAtom,
+  /**
+   * `compute sph/heatgasliquid/t/atom`: temperature laws ([`SphPair::temperature_law`])
+   */
+  DmpPairCompute_HeatGasLiquidTAtom,
+} DmpPairCompute;
+
+/**
  * The SPH pair styles of the Rust core, one variant each; crosses the C ABI (`dmp_pair_new`)
  * as the C enum `DmpPairKind` of dmp_core.h. Every variant has its line in the registry below
  * (the compiler checks it: the registry's matches are exhaustive).
@@ -79,17 +94,13 @@ typedef enum DmpPairKind {
   DmpPairKind_RhoSum,
   DmpPairKind_HeatConduction,
   DmpPairKind_NasgLiquid,
+  DmpPairKind_HeatGasLiquid,
 } DmpPairKind;
 
 /**
  * A `bond_style kv` instance, owned by its C++ `Bond`.
  */
 typedef struct DmpBondKV DmpBondKV;
-
-/**
- * A `pair_style sph/heatgasliquid` instance, owned by its C++ `Pair`.
- */
-typedef struct DmpHeatGasLiquid DmpHeatGasLiquid;
 
 /**
  * An SPH pair style instance, owned by its C++ `Pair`, with its "pair_style <name>" label.
@@ -342,13 +353,25 @@ bool dmp_compute_sph_atom(int which, int nlocal, const int *mask, int groupbit, 
 
 /**
  * `compute sph/nasg/atom`: pressure and NASG temperature of the `nlocal` owned atoms, written
- * to `out` (nlocal × 2, row-major), with the coefficients of the `sph/nasgliquid` instance `p`;
- * 0 outside the group `groupbit`. `mass`: per-type masses, ntypes + 1 entries.
+ * to `out` (nlocal × 2, row-major), with the coefficients of the pair style `p`, one whose
+ * equation of state defines a temperature ([`dmp_pair_serves`]); 0 outside the group
+ * `groupbit`. `mass`: per-type masses, ntypes + 1 entries.
  *
  * # Safety
  * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
  */
 bool dmp_compute_nasg_atom(struct DmpPair *p, int nlocal, const int *mask, int groupbit, const int *type_, const double *rho, const double *esph, const double *mass, int ntypes, double *out, struct DmpError *err);
+
+/**
+ * `compute sph/heatgasliquid/t/atom`: the temperature each of the `nlocal` owned atoms has by
+ * the law of its phase in the pair style `p`, one with temperature laws
+ * ([`dmp_pair_serves`]), written to `out` (nlocal entries); 0 outside the group `groupbit` and
+ * for types in neither phase. `mass`: per-type masses, ntypes + 1 entries.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+ */
+bool dmp_compute_heatgasliquid_t_atom(struct DmpPair *p, int nlocal, const int *mask, int groupbit, const int *type_, const double *esph, const double *mass, int ntypes, double *out, struct DmpError *err);
 
 /**
  * One stage (a `DmpFixStage`) of `fix sph` or `fix sph/stationary` over the atoms of `a`.
@@ -357,83 +380,6 @@ bool dmp_compute_nasg_atom(struct DmpPair *p, int nlocal, const int *mask, int g
  * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
  */
 bool dmp_fix_sph(int stage, const struct DmpIntegrate *a, struct DmpError *err);
-
-struct DmpHeatGasLiquid *dmp_heatgasliquid_new(void);
-
-/**
- * # Safety
- * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
- */
-void dmp_heatgasliquid_free(struct DmpHeatGasLiquid *p);
-
-/**
- * `pair_style sph/heatgasliquid args...`; `ntypes` 0 when no simulation box exists yet.
- *
- * # Safety
- * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
- */
-bool dmp_heatgasliquid_settings(struct DmpHeatGasLiquid *p, int ntypes, int narg, const char *const *arg, struct DmpError *err);
-
-/**
- * `pair_coeff I J h`; `setflag`: LAMMPS' (ntypes+1)² block, marked for the pairs this line sets.
- *
- * # Safety
- * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
- */
-bool dmp_heatgasliquid_coeff(struct DmpHeatGasLiquid *p, int ntypes, int narg, const char *const *arg, int *setflag, struct DmpError *err);
-
-/**
- * # Safety
- * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
- */
-bool dmp_heatgasliquid_init(struct DmpHeatGasLiquid *p, struct DmpError *err);
-
-/**
- * The cutoff of types `i`, `j` into `cut`.
- *
- * # Safety
- * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
- */
-bool dmp_heatgasliquid_init_one(struct DmpHeatGasLiquid *p, int i, int j, double *cut, struct DmpError *err);
-
-/**
- * The smallest density of this rank's owned atoms of each type the style acts on, into
- * `rho_min` (ntypes + 1 entries, +inf where there are none), for the caller's MPI_MIN.
- *
- * # Safety
- * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
- */
-bool dmp_heatgasliquid_rho_min(struct DmpHeatGasLiquid *p, const struct DmpAtoms *atoms, double *rho_min, struct DmpError *err);
-
-/**
- * The time-step check at setup: 1 and a message in `warning` when `dt` exceeds the
- * explicit-diffusion estimate (from the global per-type `rho_min` and the per-type `mass`,
- * ntypes + 1 entries each), 0 when it does not, -1 and `err` on failure.
- *
- * # Safety
- * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
- */
-int dmp_heatgasliquid_dt_check(struct DmpHeatGasLiquid *p, int ntypes, const double *rho_min, const double *mass, double dt, int dimension, struct DmpError *warning, struct DmpError *err);
-
-/**
- * One evaluation: adds the heat exchange to `desph`; `cutsq` the style's (ntypes+1)² squared
- * cutoffs as LAMMPS set them, `dimension` 2 or 3, `newton` LAMMPS' newton_pair.
- *
- * # Safety
- * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
- */
-bool dmp_heatgasliquid_compute(struct DmpHeatGasLiquid *p, const struct DmpAtoms *atoms, const struct DmpNeighList *list, const double *cutsq, int dimension, int newton, struct DmpError *err);
-
-/**
- * `compute sph/heatgasliquid/t/atom`: the temperature each of the `nlocal` owned atoms has by
- * the law of its phase in the `sph/heatgasliquid` instance `p`, written to `out` (nlocal
- * entries); 0 outside the group `groupbit` and for types in neither phase. `mass`: per-type
- * masses, ntypes + 1 entries.
- *
- * # Safety
- * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
- */
-bool dmp_compute_heatgasliquid_t_atom(struct DmpHeatGasLiquid *p, int nlocal, const int *mask, int groupbit, const int *type_, const double *esph, const double *mass, int ntypes, double *out, struct DmpError *err);
 
 /**
  * Create a pair style of kind `kind` (a `DmpPairKind`); null for a value that is none.
@@ -456,10 +402,13 @@ const char *dmp_pair_label(const struct DmpPair *p);
 void dmp_pair_free(struct DmpPair *p);
 
 /**
+ * `pair_style <name> args...`; `ntypes` 0 when no simulation box exists yet (a style whose
+ * settings name atom types checks them at its first `pair_coeff` then).
+ *
  * # Safety
  * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
  */
-bool dmp_pair_settings(struct DmpPair *p, int narg, const char *const *arg, struct DmpError *err);
+bool dmp_pair_settings(struct DmpPair *p, int ntypes, int narg, const char *const *arg, struct DmpError *err);
 
 /**
  * `setflag`: LAMMPS' (ntypes+1)² block, marked for the pairs this line sets.
@@ -486,6 +435,25 @@ bool dmp_pair_init(struct DmpPair *p, const struct DmpViscosity *viscosity, stru
  * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
  */
 bool dmp_pair_needs(struct DmpPair *p, int *fields, int *units, struct DmpError *err);
+
+/**
+ * 1 when the per-atom compute `which` (a `DmpPairCompute`) applies to the pair style `p` (it
+ * has what the compute reads), 0 when not, -1 and `err` for a value no compute has.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+ */
+int dmp_pair_serves(struct DmpPair *p, int which, struct DmpError *err);
+
+/**
+ * The LAMMPS names of the registered pair styles the per-atom compute `which` (a
+ * `DmpPairCompute`) applies to, joined with " or ", for the compute's messages: a static
+ * string; null and `err` for a value no compute has.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+ */
+const char *dmp_pair_compute_styles(int which, struct DmpError *err);
 
 /**
  * The cutoff of types `i`, `j` into `cut`.

@@ -12,6 +12,7 @@
 #include "memory.h"
 #include "neigh_list.h"
 #include "pair.h"
+#include "pair_hybrid.h"
 #include "update.h"
 
 #include <climits>
@@ -22,10 +23,59 @@
 #include <mpi.h>
 #include <string>
 #include <sys/types.h>
+#include <vector>
 
 using namespace LAMMPS_NS;
 
 namespace dmp {
+
+namespace {
+// the sub-styles of pair_style hybrid (and hybrid/overlay, hybrid/scaled), in the order hybrid
+// computes them
+struct HybridPeek : public PairHybrid {
+  static int count(PairHybrid *h) { return static_cast<HybridPeek *>(h)->nstyles; }
+  static Pair *style(PairHybrid *h, int k) { return static_cast<HybridPeek *>(h)->styles[k]; }
+  static const char *keyword(PairHybrid *h, int k) { return static_cast<HybridPeek *>(h)->keywords[k]; }
+};
+}    // namespace
+
+std::vector<PairInUse> pair_styles_in_use(LAMMPS *lmp)
+{
+  std::vector<PairInUse> in_use;
+  Pair *pair = lmp->force->pair;
+  if (!pair) return in_use;
+  if (auto *hybrid = dynamic_cast<PairHybrid *>(pair)) {
+    for (int k = 0; k < HybridPeek::count(hybrid); k++)
+      in_use.push_back({HybridPeek::style(hybrid, k), HybridPeek::keyword(hybrid, k)});
+  } else {
+    in_use.push_back({pair, lmp->force->pair_style ? lmp->force->pair_style : ""});
+  }
+  return in_use;
+}
+
+DmpPair *pair_serving(LAMMPS *lmp, const char *label, DmpPairCompute which, const char *reads)
+{
+  DmpPair *found = nullptr;
+  int count = 0;
+  DmpError err;
+  for (const PairInUse &s : pair_styles_in_use(lmp)) {
+    int dim = 0;
+    auto *core = static_cast<DmpPair *>(s.pair->extract("dmp_pair", dim));
+    if (!core) continue;
+    int serves = dmp_pair_serves(core, which, &err);
+    if (serves < 0) lmp->error->all(FLERR, err.text);
+    if (serves) {
+      found = core;
+      count++;
+    }
+  }
+  if (count == 1) return found;
+  const char *styles = dmp_pair_compute_styles(which, &err);
+  if (!styles) lmp->error->all(FLERR, err.text);
+  lmp->error->all(FLERR, std::string(label) + " requires pair_style " + styles +
+                             " (alone, or once in pair_style hybrid), whose " + reads + " it uses");
+  return nullptr;
+}
 
 DmpAtoms atoms_view(Atom *atom)
 {

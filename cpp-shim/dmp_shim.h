@@ -7,6 +7,7 @@
 #include "dmp_core.h"
 
 #include <string>
+#include <vector>
 
 namespace LAMMPS_NS {
 class LAMMPS;
@@ -28,6 +29,19 @@ DmpBondAtoms bond_atoms_view(LAMMPS_NS::Atom *atom);
 DmpIntegrate integrate_view(LAMMPS_NS::Atom *atom, int nlocal, int groupbit, double dtf, double dtv,
                             double dth);
 
+// The pair styles `pair_style` computes, in that order, with their names: the sub-styles of
+// pair_style hybrid (hybrid/overlay, hybrid/scaled), else the one style (none before pair_style).
+struct PairInUse {
+  LAMMPS_NS::Pair *pair;
+  std::string keyword;
+};
+std::vector<PairInUse> pair_styles_in_use(LAMMPS_NS::LAMMPS *lmp);
+// The Rust core of the one lammps-dmp pair style in use (alone, or once among pair_style
+// hybrid's sub-styles) that the per-atom compute `which` applies to, as the core says
+// (dmp_pair_serves); looked up at every use, since the deck may replace the pair style. None,
+// or more than one: an ERROR "<label> requires pair_style <the styles it applies to> (alone, or
+// once in pair_style hybrid), whose <reads> it uses".
+DmpPair *pair_serving(LAMMPS_NS::LAMMPS *lmp, const char *label, DmpPairCompute which, const char *reads);
 // Register every style and command of the package in this LAMMPS instance.
 // Returns the number of registry entries made.
 int register_styles(LAMMPS_NS::LAMMPS *lmp);

@@ -37,8 +37,9 @@ PairSPH::~PairSPH()
 
 void PairSPH::settings(int narg, char **arg)
 {
+  // pair_style may come before the box: a style whose settings name types checks them at pair_coeff
   DmpError err;
-  check_outcome(lmp, dmp_pair_settings(core, narg, arg, &err), err);
+  check_outcome(lmp, dmp_pair_settings(core, domain->box_exist ? atom->ntypes : 0, narg, arg, &err), err);
 }
 
 void PairSPH::coeff(int narg, char **arg)

@@ -1,6 +1,7 @@
-// lammps-dmp: the SPH force and heat pair styles sph/taitwater, sph/taitwater/morris,
-// sph/idealgas, sph/lj, sph/heatconduction and sph/nasgliquid. They share all their LAMMPS plumbing, so one
-// class serves them; which physics runs is the Rust core's choice (its DmpPairKind).
+// lammps-dmp: the SPH pair styles of the Rust core's registry (rust/sph/pair.rs). They share
+// all their LAMMPS plumbing, so one class serves them (sph/rhosum, which sums density instead
+// of adding to the rates, derives from it); which physics runs is the Rust core's choice (its
+// DmpPairKind), and so is what the style needs of LAMMPS (dmp_pair_needs).
 #ifndef DMP_PAIR_SPH_H
 #define DMP_PAIR_SPH_H
 

@@ -6,7 +6,6 @@
 #include "dmp_shim.h"
 #include "lammps_compat.h"
 #include "fix_sph_fullstationary.h"
-#include "pair_sph_heatgasliquid.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -20,15 +19,6 @@
 
 using namespace LAMMPS_NS;
 using namespace dmp;
-
-namespace {
-// the sub-styles of pair_style hybrid (and hybrid/overlay), in the order hybrid computes them
-struct HybridPeek : public PairHybrid {
-  static int count(PairHybrid *h) { return static_cast<HybridPeek *>(h)->nstyles; }
-  static Pair *style(PairHybrid *h, int k) { return static_cast<HybridPeek *>(h)->styles[k]; }
-  static const char *keyword(PairHybrid *h, int k) { return static_cast<HybridPeek *>(h)->keywords[k]; }
-};
-}    // namespace
 
 PairSPHRhoSum::PairSPHRhoSum(LAMMPS *lmp) : PairSPH(lmp, DmpPairKind_RhoSum), frozen(0), warned_order(false)
 {
@@ -50,15 +40,13 @@ void PairSPHRhoSum::init_style()
 // before sph/rhosum reads the densities of the previous step. Say so, once.
 void PairSPHRhoSum::warn_if_listed_late()
 {
-  auto *hybrid = dynamic_cast<PairHybrid *>(force->pair);
-  if (!hybrid || warned_order || comm->me != 0) return;
-  for (int k = 0; k < HybridPeek::count(hybrid); k++) {
-    Pair *p = HybridPeek::style(hybrid, k);
+  if (!dynamic_cast<PairHybrid *>(force->pair) || warned_order || comm->me != 0) return;
+  for (const PairInUse &s : pair_styles_in_use(lmp)) {
+    Pair *p = s.pair;
     if (p == this) return;
-    bool reads_rho = (dynamic_cast<PairSPH *>(p) && !dynamic_cast<PairSPHRhoSum *>(p)) ||
-        dynamic_cast<PairSPHHeatGasLiquid *>(p);
+    bool reads_rho = dynamic_cast<PairSPH *>(p) && !dynamic_cast<PairSPHRhoSum *>(p);
     if (!reads_rho) continue;
-    std::string other = HybridPeek::keyword(hybrid, k);
+    const std::string &other = s.keyword;
     error->warning(FLERR, std::string(name) + " is listed after " + other + " in pair_style " + force->pair_style +
                               ", which computes its sub-styles in order: " + other +
                               " uses the densities of the previous step; list sph/rhosum first");

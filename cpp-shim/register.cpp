@@ -16,7 +16,6 @@
 #include "fix_sph.h"
 #include "fix_sph_fullstationary.h"
 #include "pair_sph.h"
-#include "pair_sph_heatgasliquid.h"
 #include "pair_sph_rhosum.h"
 #include "plugin_command.h"
 #include "viscosity_command.h"
@@ -62,7 +61,7 @@ const Entry<Force::PairCreator> pairs[] = {
     {"sph/lj", nullptr, &create_pair<DmpPairKind_Lj>},
     {"sph/rhosum", nullptr, &create_pair<DmpPairKind_RhoSum>},
     {"sph/heatconduction", nullptr, &create_pair<DmpPairKind_HeatConduction>},
-    {"sph/heatgasliquid", nullptr, &create_pair_sph_heatgasliquid},
+    {"sph/heatgasliquid", nullptr, &create_pair<DmpPairKind_HeatGasLiquid>},
     {"sph/nasgliquid", nullptr, &create_pair<DmpPairKind_NasgLiquid>},
 };
 

@@ -14,11 +14,11 @@ use proptest::test_runner::{Config, TestRunner};
 
 use crate::args::{parse_integer, parse_real, parse_type_range, Args, Bound};
 use crate::bond::kv::{kelvin_voigt_force, spring_energy, KelvinVoigt, KvCoeff};
-use crate::sph::heatgasliquid::{gas_temperature, liquid_temperature, HeatGasLiquid, MeanKind};
+use crate::sph::heatgasliquid::{gas_temperature, liquid_temperature, MeanKind};
 use crate::sph::idealgas::*;
 use crate::sph::lj::*;
 use crate::sph::nasgliquid::*;
-use crate::sph::pair::{PairKind, SphPair};
+use crate::sph::pair::{PairKind, Role, SphPair};
 use crate::sph::taitwater::*;
 use crate::sph::viscosity::{atom_viscosity, ViscosityModel, ViscosityRules};
 
@@ -152,29 +152,23 @@ fn mutated(template: &'static [&'static str]) -> impl Strategy<Value = Vec<Strin
     ]
 }
 
-/// Valid pair_coeff lines of the styles, in `PairKind::ALL`'s order.
-const PAIR_COEFF: [&[&str]; 7] = [
-    &["*", "*", "1.0", "10.0", "0.1", "2.5"],
-    &["*", "*", "1.0", "10.0", "0.05", "2.5"],
-    &["*", "*", "0.1", "2.5"],
-    &["*", "*", "0.1", "2.5"],
-    &["*", "*", "2.5"],
-    &["*", "*", "0.05", "2.5"],
-    &["*", "*", "12.0", "0.1", "2.5", "2.0", "1.5", "1.19", "70", "0.3", "-2", "0.1"],
-];
-
 /// Every pair style's settings and coeff lines: an error, or coefficients that init() accepts
 /// (with finite cutoffs) or rejects with a message; never a panic.
 #[test]
 fn fuzz_pair_style_settings_and_coeff() {
-    let line = (0usize..PairKind::ALL.len()).prop_flat_map(|k| (Just(k), mutated(PAIR_COEFF[k])));
+    // from each style's example in the registry (settings "1" for a style that takes none, so
+    // that the mutations have a word to change)
+    let line = (0usize..PairKind::ALL.len()).prop_flat_map(|k| {
+        let ex = PairKind::ALL[k].example();
+        (Just(k), mutated(ex.coeff), mutated(if ex.settings.is_empty() { &["1"] } else { ex.settings }))
+    });
     runner()
-        .run(&(line, mutated(&["1"]), 1usize..5), |((k, coeff), settings, ntypes)| {
+        .run(&(line, 1usize..5), |((k, coeff, settings), ntypes)| {
             let mut p = SphPair::new(PairKind::ALL[k]);
             let s: Vec<&str> = settings.iter().map(String::as_str).collect();
             let c: Vec<&str> = coeff.iter().map(String::as_str).collect();
             let mut flags = vec![0; (ntypes + 1) * (ntypes + 1)];
-            let _ = p.settings(&s);
+            let _ = p.settings(&s, ntypes);
             if p.coeff(ntypes, &c, &mut flags).is_ok() {
                 prop_assert!(flags.iter().any(|&f| f != 0), "coeff succeeded but set no pair");
                 if p.init(None).is_ok() {
@@ -201,14 +195,14 @@ fn fuzz_heatgasliquid_settings_and_coeff() {
     let head = prop::sample::select(vec![vec![], vec!["liquid", "1", "0.6", "293.15", "0.0", "0.0418", "gas", "2", "0.025"]]);
     runner()
         .run(&(head, words(12), words(4), 0usize..5), |(head, tail, coeff, ntypes)| {
-            let mut h = HeatGasLiquid::new();
+            let mut h = SphPair::new(PairKind::HeatGasLiquid);
             let mut s: Vec<&str> = head.clone();
             s.extend(tail.iter().map(String::as_str));
             if h.settings(&s, ntypes).is_ok() && ntypes > 0 {
                 let c: Vec<&str> = coeff.iter().map(String::as_str).collect();
                 let mut flags = vec![0; (ntypes + 1) * (ntypes + 1)];
                 let _ = h.coeff(ntypes, &c, &mut flags);
-                let _ = h.init();
+                let _ = h.init(None);
             }
             Ok(())
         })
@@ -439,13 +433,14 @@ fn fuzz_pair_styles_refuse_or_return_finite_rates() {
             ),
             |(k, rho, esph, cv, dx, dv, three_d, newton)| {
                 let kind = PairKind::ALL[k];
-                if matches!(kind, PairKind::RhoSum) {
+                if kind.role() != Role::Rates {
                     return Ok(());
                 }
                 let mut p = SphPair::new(kind);
-                let line: Vec<&str> = PAIR_COEFF[k].to_vec();
+                let ex = kind.example();
                 let mut flags = vec![0; 4];
-                p.coeff(1, &line, &mut flags).unwrap();
+                p.settings(ex.settings, 1).unwrap();
+                p.coeff(1, ex.coeff, &mut flags).unwrap();
                 p.init(None).unwrap();
                 let h = p.init_one(1, 1).unwrap();
                 let x = [[0.0; 3], [dx[0] * 0.5 * h, dx[1] * 0.5 * h, if three_d { dx[2] * 0.5 * h } else { 0.0 }]];

@@ -8,7 +8,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use crate::args::UserError;
 use crate::integrate::AtomQuantity;
-use crate::sph::pair::PairKind;
+use crate::sph::pair::{PairCompute, PairKind};
 
 /// A message for LAMMPS' `ERROR:` line, NUL-terminated.
 #[repr(C)]
@@ -31,6 +31,10 @@ impl Failure for c_int {
 
 impl<T> Failure for *mut T {
     const FAILED: *mut T = std::ptr::null_mut();
+}
+
+impl<T> Failure for *const T {
+    const FAILED: *const T = std::ptr::null();
 }
 
 /// Write `msg` into `err` (truncated to fit, NUL-terminated); nothing if `err` is null.
@@ -204,6 +208,7 @@ macro_rules! c_enum {
 pub(super) use c_enum;
 
 c_enum!(PairKind, PairKind::ALL, "pair kind");
+c_enum!(PairCompute, PairCompute::ALL, "pair compute");
 c_enum!(AtomQuantity, AtomQuantity::ALL, "per-atom quantity");
 
 /// The enum value C passed as `v`, or an error for a value no variant has.

@@ -9,6 +9,7 @@ use super::handles::object;
 use super::pair::DmpPair;
 use crate::args::UserError;
 use crate::integrate::{self, AtomQuantity};
+use crate::sph::base::AtomSelection;
 
 /// Per-atom quantity `which` (a `DmpAtomQuantity`) of `compute sph/rho/atom`, `sph/e/atom`,
 /// `sph/t/atom` for the `nlocal` owned atoms into `out`; 0 outside the group `groupbit`.
@@ -48,8 +49,9 @@ pub unsafe extern "C" fn dmp_compute_sph_atom(
 }
 
 /// `compute sph/nasg/atom`: pressure and NASG temperature of the `nlocal` owned atoms, written
-/// to `out` (nlocal × 2, row-major), with the coefficients of the `sph/nasgliquid` instance `p`;
-/// 0 outside the group `groupbit`. `mass`: per-type masses, ntypes + 1 entries.
+/// to `out` (nlocal × 2, row-major), with the coefficients of the pair style `p`, one whose
+/// equation of state defines a temperature ([`dmp_pair_serves`]); 0 outside the group
+/// `groupbit`. `mass`: per-type masses, ntypes + 1 entries.
 ///
 /// # Safety
 /// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
@@ -75,9 +77,46 @@ pub unsafe extern "C" fn dmp_compute_nasg_atom(
             if n > 0 && (rho.is_empty() || esph.is_empty()) {
                 return Err(UserError("lammps-dmp: the atom style lacks the SPH per-atom arrays".into()));
             }
-            let mass = slice(mass, count(ntypes) + 1);
-            let out = slice_mut(out as *mut [f64; 2], n);
-            pair.nasg_atom_values(slice(mask, n), groupbit, slice(type_, n), rho, esph, mass, out)
+            let atoms =
+                AtomSelection { mask: slice(mask, n), groupbit, typ: slice(type_, n), mass: slice(mass, count(ntypes) + 1) };
+            let state = pair.nasg_state().ok_or_else(|| pair.lacks("an equation of state with a temperature"))?;
+            state.pressure_temperature(&atoms, rho, esph, slice_mut(out as *mut [f64; 2], n))
+        })
+    }
+}
+
+/// `compute sph/heatgasliquid/t/atom`: the temperature each of the `nlocal` owned atoms has by
+/// the law of its phase in the pair style `p`, one with temperature laws
+/// ([`dmp_pair_serves`]), written to `out` (nlocal entries); 0 outside the group `groupbit` and
+/// for types in neither phase. `mass`: per-type masses, ntypes + 1 entries.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_compute_heatgasliquid_t_atom(
+    p: *mut DmpPair,
+    nlocal: c_int,
+    mask: *const c_int,
+    groupbit: c_int,
+    type_: *const c_int,
+    esph: *const f64,
+    mass: *const f64,
+    ntypes: c_int,
+    out: *mut f64,
+    err: *mut DmpError,
+) -> bool {
+    unsafe {
+        guard(err, || {
+            let pair = object(p)?;
+            let n = count(nlocal);
+            let esph = slice(esph, n);
+            if n > 0 && esph.is_empty() {
+                return Err(UserError("lammps-dmp: the atom style lacks the SPH per-atom arrays".into()));
+            }
+            let atoms =
+                AtomSelection { mask: slice(mask, n), groupbit, typ: slice(type_, n), mass: slice(mass, count(ntypes) + 1) };
+            let law = pair.temperature_law().ok_or_else(|| pair.lacks("temperature laws"))?;
+            law.atom_temperatures(&atoms, esph, slice_mut(out, n))
         })
     }
 }

@@ -9,7 +9,7 @@ use super::handles::{create, handle, object, release};
 use super::views::{cutsq_of, particles, raw_list, virial_request, DmpAtoms, DmpNeighList, DmpVirial};
 use super::viscosity::DmpViscosity;
 use crate::args::UserError;
-use crate::sph::pair::{PairKind, SphPair};
+use crate::sph::pair::{PairCompute, PairKind, SphPair};
 use crate::sph::Rates;
 
 /// An SPH pair style instance, owned by its C++ `Pair`, with its "pair_style <name>" label.
@@ -43,11 +43,20 @@ pub unsafe extern "C" fn dmp_pair_free(p: *mut DmpPair) {
     unsafe { release(p) }
 }
 
+/// `pair_style <name> args...`; `ntypes` 0 when no simulation box exists yet (a style whose
+/// settings name atom types checks them at its first `pair_coeff` then).
+///
 /// # Safety
 /// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
 #[no_mangle]
-pub unsafe extern "C" fn dmp_pair_settings(p: *mut DmpPair, narg: c_int, arg: *const *const c_char, err: *mut DmpError) -> bool {
-    unsafe { guard(err, || object(p)?.settings(&words(narg, arg)?)) }
+pub unsafe extern "C" fn dmp_pair_settings(
+    p: *mut DmpPair,
+    ntypes: c_int,
+    narg: c_int,
+    arg: *const *const c_char,
+    err: *mut DmpError,
+) -> bool {
+    unsafe { guard(err, || object(p)?.settings(&words(narg, arg)?, count(ntypes))) }
 }
 
 /// `setflag`: LAMMPS' (ntypes+1)² block, marked for the pairs this line sets.
@@ -114,6 +123,38 @@ pub unsafe extern "C" fn dmp_pair_needs(p: *mut DmpPair, fields: *mut c_int, uni
                 | bit(n.cv, DmpSphField::Cv);
             *units = n.units as c_int;
             Ok(())
+        })
+    }
+}
+
+/// 1 when the per-atom compute `which` (a `DmpPairCompute`) applies to the pair style `p` (it
+/// has what the compute reads), 0 when not, -1 and `err` for a value no compute has.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_serves(p: *mut DmpPair, which: c_int, err: *mut DmpError) -> c_int {
+    unsafe { entry(err, || Ok(object(p)?.serves(from_c::<PairCompute>(which)?) as c_int)) }
+}
+
+/// The LAMMPS names of the registered pair styles the per-atom compute `which` (a
+/// `DmpPairCompute`) applies to, joined with " or ", for the compute's messages: a static
+/// string; null and `err` for a value no compute has.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_compute_styles(which: c_int, err: *mut DmpError) -> *const c_char {
+    unsafe {
+        entry(err, || {
+            let c = from_c::<PairCompute>(which)?;
+            // one string per compute, made at its first use and kept for the process
+            static NAMES: std::sync::OnceLock<Vec<CString>> = std::sync::OnceLock::new();
+            let names = NAMES.get_or_init(|| {
+                PairCompute::ALL.iter().map(|c| CString::new(c.styles()).expect("style names have no NUL")).collect()
+            });
+            let k = PairCompute::ALL.iter().position(|&x| x == c).expect("ALL has every compute");
+            Ok(names[k].as_ptr())
         })
     }
 }

@@ -6,7 +6,7 @@ use super::boundary::{entry, from_c};
 use super::*;
 use crate::args::UserError;
 use crate::integrate::AtomQuantity;
-use crate::sph::pair::PairKind;
+use crate::sph::pair::{PairCompute, PairKind};
 
 fn text(e: &DmpError) -> String {
     // SAFETY: write_error NUL-terminates
@@ -23,9 +23,14 @@ fn enum_values_from_c_are_checked() {
     for &kind in &PairKind::ALL {
         assert_eq!(from_c::<PairKind>(kind as c_int).unwrap(), kind);
     }
-    for bad in [-1, 7, 42, c_int::MAX, c_int::MIN] {
+    let past = PairKind::ALL.len() as c_int;
+    for bad in [-1, past, 42, c_int::MAX, c_int::MIN] {
         assert!(dmp_pair_new(bad).is_null(), "pair kind {bad}");
     }
+    for &c in &PairCompute::ALL {
+        assert_eq!(from_c::<PairCompute>(c as c_int).unwrap(), c);
+    }
+    assert!(from_c::<PairCompute>(PairCompute::ALL.len() as c_int).is_err());
     let p = dmp_pair_new(PairKind::TaitWater as c_int);
     assert!(!p.is_null());
     // SAFETY: p came from dmp_pair_new
@@ -88,14 +93,14 @@ fn null_pointers_are_errors() {
         assert!(!dmp_pair_init_one(p, 1, 1, std::ptr::null_mut(), &mut err));
         assert_eq!(text(&err), "lammps-dmp internal error: null cut pointer");
         dmp_pair_free(p);
-        assert!(!dmp_pair_settings(std::ptr::null_mut(), 0, std::ptr::null(), &mut err));
+        assert!(!dmp_pair_settings(std::ptr::null_mut(), 0, 0, std::ptr::null(), &mut err));
         assert_eq!(text(&err), "lammps-dmp: pair style used before it was created");
         let mut k = 0.0;
         assert!(!dmp_bond_kv_coefficients(std::ptr::null_mut(), 1, &mut k, &mut k, std::ptr::null_mut()));
         assert_eq!(dmp_unpack(2, 0, [1.0, 2.0].as_ptr(), 1, std::ptr::null_mut()), -1);
         assert_eq!(dmp_unpack(0, 0, std::ptr::null(), 1, std::ptr::null_mut()), 0);
         // errors with no error pointer are only the failure value
-        assert!(!dmp_pair_settings(std::ptr::null_mut(), 0, std::ptr::null(), std::ptr::null_mut()));
+        assert!(!dmp_pair_settings(std::ptr::null_mut(), 0, 0, std::ptr::null(), std::ptr::null_mut()));
     }
 }
 

@@ -34,17 +34,32 @@ pub struct Needs {
     pub units: bool,
 }
 
-/// What the registry ([`super::pair::SphPair`]) asks of a style. The shared parts have default methods over [`Base`].
+/// A valid `pair_style <name> settings...` and `pair_coeff * * coeff...` of a style.
+#[derive(Clone, Copy, Debug)]
+pub struct Example {
+    pub settings: &'static [&'static str],
+    pub coeff: &'static [&'static str],
+}
+
+/// What the registry ([`super::pair::SphPair`]) asks of every style. The shared parts have
+/// default methods over [`Base`]. What only some styles do is a trait of its own: a compute that
+/// adds to the rates ([`RatesStyle`]; `sph/rhosum` sums density instead), the per-atom values of
+/// a compute that reads the style's coefficients ([`Self::nasg_state`], [`Self::temperature_law`]:
+/// `None` for a style that has none, so that no style has a method that fails for its kind).
 pub trait PairStyle {
     /// A style with no coefficients yet; `label` is "pair_style <name>".
     fn new(label: String) -> Self;
     /// See [`Needs`].
     const NEEDS: Needs;
+    /// A valid `pair_style` and `pair_coeff` line of the style, where the fuzzer and the
+    /// registry's tests start.
+    const EXAMPLE: Example;
     fn base(&self) -> &Base;
     fn base_mut(&mut self) -> &mut Base;
 
-    /// `pair_style <name> [kernel lucy|wendland]`.
-    fn settings(&mut self, words: &[&str]) -> Result<()> {
+    /// `pair_style <name> [kernel lucy|wendland]`; `ntypes`: the number of atom types, 0 when
+    /// no simulation box exists yet (a style whose settings name types checks them then).
+    fn settings(&mut self, words: &[&str], _ntypes: usize) -> Result<()> {
         let b = self.base_mut();
         let a = Args::new(&b.label, "pair_style", words);
         b.kernel = parse_kernel(&a, words, &[], KernelKind::Lucy)?;
@@ -66,6 +81,13 @@ pub trait PairStyle {
     /// The scene's time-step limits, from the global per-type stats of [`Self::local_type_stats`].
     fn dt_limits(&self, stats: &[[f64; 3]], three_d: bool) -> Vec<Limit>;
 
+    /// See [`super::pair::SphPair::dt_check`]: the warning of [`timestep::warning`] over
+    /// [`Self::dt_limits`], once per distinct warning.
+    fn dt_check(&mut self, stats: &[[f64; 3]], dt: f64, three_d: bool) -> Option<String> {
+        let limits = if dt > 0.0 { self.dt_limits(stats, three_d) } else { Vec::new() };
+        self.base_mut().dt_check(&limits, dt)
+    }
+
     fn uses_atom_viscosity(&self) -> bool {
         false
     }
@@ -80,21 +102,21 @@ pub trait PairStyle {
         &mut []
     }
 
-    /// See [`super::pair::SphPair::nasg_atom_values`].
-    #[allow(clippy::too_many_arguments)]
-    fn pressure_temperature(
-        &self,
-        _mask: &[i32],
-        _groupbit: i32,
-        _typ: &[i32],
-        _rho: &[f64],
-        _esph: &[f64],
-        _mass: &[f64],
-        _out: &mut [[f64; 2]],
-    ) -> Result<()> {
-        Err(UserError(format!("lammps-dmp internal error: {} has no NASG state", self.base().label)))
+    /// The pressure and temperature of `compute sph/nasg/atom`, for a style whose equation of
+    /// state defines a temperature; `None` for the others.
+    fn nasg_state(&self) -> Option<&dyn AtomPressureTemperature> {
+        None
     }
 
+    /// The temperature law of `compute sph/heatgasliquid/t/atom`; `None` for a style without one.
+    fn temperature_law(&self) -> Option<&dyn AtomTemperatures> {
+        None
+    }
+}
+
+/// A style whose compute adds to the rates (forces, `drho`, `desph`): every style but the
+/// density sum.
+pub trait RatesStyle: PairStyle {
     /// See [`super::pair::SphPair::compute`].
     #[allow(clippy::too_many_arguments)]
     fn compute<L: NeighborList>(
@@ -107,6 +129,28 @@ pub trait PairStyle {
         newton: bool,
         virial: VirialRequest,
     ) -> Result<()>;
+}
+
+/// The owned atoms a per-atom compute reports on: the first `mask.len()` atoms' masks and types,
+/// the compute's group bit, and the per-type masses (ntypes + 1 entries).
+#[derive(Clone, Copy)]
+pub struct AtomSelection<'a> {
+    pub mask: &'a [i32],
+    pub groupbit: i32,
+    pub typ: &'a [i32],
+    pub mass: &'a [f64],
+}
+
+/// `compute sph/nasg/atom`: (P, T) of each selected atom in the group and of a type with
+/// coefficients, 0 for the others; NaN for both where the equation of state is undefined.
+pub trait AtomPressureTemperature {
+    fn pressure_temperature(&self, atoms: &AtomSelection, rho: &[f64], esph: &[f64], out: &mut [[f64; 2]]) -> Result<()>;
+}
+
+/// `compute sph/heatgasliquid/t/atom`: the temperature of each selected atom by the law of its
+/// type, 0 outside the group and for types without one.
+pub trait AtomTemperatures {
+    fn atom_temperatures(&self, atoms: &AtomSelection, esph: &[f64], out: &mut [f64]) -> Result<()>;
 }
 
 /// What every SPH pair style keeps: its name, coefficient tables, kernel, and the state of its
@@ -271,7 +315,7 @@ impl Base {
 
     /// The warning for `dt` against `limits`, given once per distinct warning; keeps the
     /// acoustic limit for the ρ ≤ 0 error. `dt` ≤ 0: the time step is not known: no check.
-    pub(super) fn dt_check(&mut self, limits: &[Limit], dt: f64) -> Option<String> {
+    pub fn dt_check(&mut self, limits: &[Limit], dt: f64) -> Option<String> {
         #[allow(clippy::neg_cmp_op_on_partial_ord, reason = "a NaN time step is not known either")]
         if !(dt > 0.0) {
             self.acoustic = None;

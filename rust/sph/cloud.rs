@@ -79,7 +79,7 @@ pub(crate) fn eval(pair: &mut SphPair, c: &Cloud, list: &OwnedList, three_d: boo
 
 pub(crate) fn style(kind: PairKind, ntypes: usize, coeffs: &[&[&str]], settings: &[&str]) -> SphPair {
     let mut p = SphPair::new(kind);
-    p.settings(settings).unwrap();
+    p.settings(settings, 0).unwrap();
     let mut flags = vec![0; (ntypes + 1) * (ntypes + 1)];
     for c in coeffs {
         p.coeff(ntypes, c, &mut flags).unwrap();
@@ -155,7 +155,7 @@ pub(crate) fn assert_conserves(o: &Out, c: &Cloud, what: &str) {
 
 pub(crate) fn with_laws(kind: PairKind, ntypes: usize, coeffs: &[&[&str]], laws: &[&str]) -> SphPair {
     let mut p = SphPair::new(kind);
-    p.settings(&[]).unwrap();
+    p.settings(&[], 0).unwrap();
     let mut flags = vec![0; (ntypes + 1) * (ntypes + 1)];
     for c in coeffs {
         p.coeff(ntypes, c, &mut flags).unwrap();

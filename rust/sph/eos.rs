@@ -29,6 +29,8 @@ pub trait EquationOfState {
 
     /// The `pair_coeff` words, the two type ranges included.
     const WORDS: &'static [&'static str];
+    /// A valid `pair_coeff * * ...` line, where the fuzzer and the registry's tests start.
+    const EXAMPLE: &'static [&'static str];
     /// The position of the support h among [`Self::WORDS`] (the last, unless said otherwise).
     const H: usize = Self::WORDS.len() - 1;
     /// What the per-type coefficients are called, for the message about a type that lacks them;

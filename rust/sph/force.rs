@@ -4,7 +4,9 @@
 //! `viscosity` command's laws, and the choice of the monomorphized loop (the viscosity source,
 //! the kernel, the dimension and the tally, each resolved once).
 
-use super::base::{with_kernel, Base, KernelLoop, Needs, PairStyle, VirialRequest};
+use super::base::{
+    with_kernel, AtomPressureTemperature, AtomSelection, Base, Example, KernelLoop, Needs, PairStyle, RatesStyle, VirialRequest,
+};
 use super::eos::{AtomState, EquationOfState};
 use super::loops::{self, AllPairsAtomViscosity, Inviscid, SomePairsAtomViscosity, TypePairViscosity, TypePairs, Viscous};
 use super::tally::{Tally, VirialTally};
@@ -55,6 +57,7 @@ pub struct ForceStyle<E: EquationOfState, M> {
 
 impl<E: EquationOfState, M: ViscousTerm> PairStyle for ForceStyle<E, M> {
     const NEEDS: Needs = Needs { rho: true, esph: true, vest: true, cv: E::READS_CV, units: true };
+    const EXAMPLE: Example = Example { settings: &[], coeff: E::EXAMPLE };
 
     fn new(label: String) -> Self {
         ForceStyle {
@@ -147,20 +150,15 @@ impl<E: EquationOfState, M: ViscousTerm> PairStyle for ForceStyle<E, M> {
         &mut self.visc_atom
     }
 
-    fn pressure_temperature(
-        &self,
-        mask: &[i32],
-        groupbit: i32,
-        typ: &[i32],
-        rho: &[f64],
-        esph: &[f64],
-        mass: &[f64],
-        out: &mut [[f64; 2]],
-    ) -> Result<()> {
+    fn nasg_state(&self) -> Option<&dyn AtomPressureTemperature> {
+        E::TEMPERATURE.then_some(self as &dyn AtomPressureTemperature)
+    }
+}
+
+impl<E: EquationOfState, M: ViscousTerm> AtomPressureTemperature for ForceStyle<E, M> {
+    fn pressure_temperature(&self, atoms: &AtomSelection, rho: &[f64], esph: &[f64], out: &mut [[f64; 2]]) -> Result<()> {
+        let AtomSelection { mask, groupbit, typ, mass } = *atoms;
         let n = mask.len();
-        if !E::TEMPERATURE {
-            return Err(UserError(format!("lammps-dmp internal error: {} has no NASG state", self.base.label)));
-        }
         if typ.len() < n || rho.len() < n || esph.len() < n || out.len() < n {
             return Err(UserError("lammps-dmp internal error: per-atom arrays shorter than nlocal".into()));
         }
@@ -175,7 +173,9 @@ impl<E: EquationOfState, M: ViscousTerm> PairStyle for ForceStyle<E, M> {
         }
         Ok(())
     }
+}
 
+impl<E: EquationOfState, M: ViscousTerm> RatesStyle for ForceStyle<E, M> {
     fn compute<L: NeighborList>(
         &mut self,
         p: &Particles,
@@ -638,7 +638,7 @@ mod tests {
         /// The style set up with `coeff`, and its rates from the general loop.
         fn viscous<S: PairStyle + GeneralLoop>(coeff: &[&str], c: &Cloud, list: &OwnedList, three_d: bool) -> Out {
             let mut s = S::new("pair_style test".into());
-            s.settings(&[]).unwrap();
+            s.settings(&[], 0).unwrap();
             s.coeff(2, coeff, &mut [0; 9]).unwrap();
             s.init(None).unwrap();
             let n = c.x.len();

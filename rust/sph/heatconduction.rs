@@ -3,7 +3,7 @@
 //!
 //! `pair_coeff I J D h`, both per type pair.
 
-use super::base::{with_kernel, Base, KernelLoop, Needs, PairStyle, VirialRequest};
+use super::base::{with_kernel, Base, Example, KernelLoop, Needs, PairStyle, RatesStyle, VirialRequest};
 use super::kernel::{Dim, Kernel};
 use super::loops::{self, TypePairs};
 use super::tally::Tally;
@@ -20,6 +20,7 @@ pub struct HeatConduction {
 impl PairStyle for HeatConduction {
     /// Heat only: no velocities, no forces whose units must agree.
     const NEEDS: Needs = Needs { rho: true, esph: true, vest: false, cv: false, units: false };
+    const EXAMPLE: Example = Example { settings: &[], coeff: &["*", "*", "0.05", "2.5"] };
 
     fn new(label: String) -> Self {
         HeatConduction { base: Base::new(label) }
@@ -48,7 +49,9 @@ impl PairStyle for HeatConduction {
     fn dt_limits(&self, stats: &[[f64; 3]], three_d: bool) -> Vec<Limit> {
         self.base.limits(stats, three_d, false, |sp| Some((LimitKind::HeatDiffusion, sp.transport, "pair_coeff D")))
     }
+}
 
+impl RatesStyle for HeatConduction {
     fn compute<L: NeighborList>(
         &mut self,
         p: &Particles,

@@ -12,12 +12,13 @@
 //! interfaces between unlike conductivities).
 //! The style changes only desph; the sum of E is conserved to round-off.
 
-use super::base::{with_kernel, KernelLoop, TypeTable};
+use super::base::{with_kernel, AtomTemperatures, Base, Example, KernelLoop, Needs, PairStyle, RatesStyle, VirialRequest};
 use super::kernel::{Dim, Kernel, KernelKind};
 use super::loops::{self, TypePairs};
 use super::tally::Tally;
-use super::timestep::g6;
-use super::{NeighborList, Particles};
+use super::timestep::{g6, Limit, LimitKind};
+use super::viscosity::ViscosityRules;
+use super::{NeighborList, Particles, Rates};
 use crate::args::{parse_type_range, Args, Bound, Result, UserError};
 
 /// How the style names itself in error messages.
@@ -216,10 +217,12 @@ pub struct DtEstimate {
     pub kappa: f64,
 }
 
+/// `sph/heatgasliquid`.
 pub struct HeatGasLiquid {
+    /// the label, the type-pair cutoffs (its number of types is 0 until known: the first
+    /// `pair_coeff`) and the kernel of `pair_style ... kernel`
+    base: Base,
     settings: Option<Settings>,
-    /// the type-pair cutoffs; its number of types is 0 until known (the first `pair_coeff`)
-    table: TypeTable,
     /// per type, resolved from the type ranges
     phase: Vec<Option<Phase>>,
     kappa: Vec<f64>,
@@ -230,21 +233,28 @@ pub struct HeatGasLiquid {
     temp: Vec<f64>,
 }
 
-impl Default for HeatGasLiquid {
-    fn default() -> Self {
-        Self::new()
-    }
-}
+impl PairStyle for HeatGasLiquid {
+    /// Heat only: the density and energy, no velocities, no forces whose units must agree.
+    const NEEDS: Needs = Needs { rho: true, esph: true, vest: false, cv: false, units: false };
+    /// every type liquid, so that `* *` sets a pair for any number of types
+    const EXAMPLE: Example = Example { settings: &["liquid", "*", "0.6", "293.15", "0.0", "0.0418"], coeff: &["*", "*", "2.5"] };
 
-impl HeatGasLiquid {
-    pub fn new() -> Self {
-        HeatGasLiquid { settings: None, table: TypeTable::default(), phase: Vec::new(), kappa: Vec::new(), temp: Vec::new() }
+    fn new(label: String) -> Self {
+        HeatGasLiquid { base: Base::new(label), settings: None, phase: Vec::new(), kappa: Vec::new(), temp: Vec::new() }
+    }
+
+    fn base(&self) -> &Base {
+        &self.base
+    }
+
+    fn base_mut(&mut self) -> &mut Base {
+        &mut self.base
     }
 
     /// `pair_style sph/heatgasliquid args...`; `ntypes` is 0 when no box exists yet (the type
     /// ranges are then checked against the number of types at the first `pair_coeff`).
-    pub fn settings(&mut self, words: &[&str], ntypes: usize) -> Result<()> {
-        let n = if self.table.n > 0 { self.table.n } else { ntypes };
+    fn settings(&mut self, words: &[&str], ntypes: usize) -> Result<()> {
+        let n = if self.base.table.n > 0 { self.base.table.n } else { ntypes };
         let s = parse_settings(words, n)?;
         if n > 0 {
             let (phase, kappa) = resolve_phases(&s, n)?;
@@ -254,10 +264,128 @@ impl HeatGasLiquid {
             self.phase.clear();
             self.kappa.clear();
         }
+        self.base.kernel = s.kernel;
         self.settings = Some(s);
         Ok(())
     }
 
+    /// `pair_coeff I J h`; marks the pairs it sets in `setflag` ((ntypes+1)², row-major).
+    fn coeff(&mut self, ntypes: usize, words: &[&str], setflag: &mut [i32]) -> Result<()> {
+        Args::new(STYLE, "pair_coeff", words).expect_count(&["I", "J", "h"])?;
+        if self.base.table.n == 0 {
+            self.resolve_phases(ntypes)?;
+        }
+        let line = self.base.table.parse_coeff(STYLE, &["I", "J", "h"], 2, ntypes, words, |_| Ok((0.0, None::<()>)))?;
+        // every type of a pair this line sets must have a phase: say so before anything is changed
+        let ((ilo, ihi), (jlo, jhi)) = (line.i, line.j);
+        for i in ilo..=ihi {
+            for j in jlo.max(i)..=jhi {
+                if let Some(t) = [i, j].into_iter().find(|&t| self.phase[t].is_none()) {
+                    return Err(self.neither_phase(t, &format!("pair_coeff {} {} includes", words[0], words[1])));
+                }
+            }
+        }
+        self.base.table.apply(&line, setflag);
+        Ok(())
+    }
+
+    /// Checks once all coefficients are in (from `init_style`): mirrors the cutoffs, finds the
+    /// types this style acts on, and checks that each has a phase (`pair_style` may have been
+    /// given again since the `pair_coeff`). The style reads no viscosity laws.
+    fn init(&mut self, _viscosity: Option<&ViscosityRules>) -> Result<()> {
+        if self.base.table.n == 0 {
+            return Err(UserError(format!("{STYLE}: no pair_coeff given")));
+        }
+        for (i, j, _) in self.base.table.set_pairs() {
+            for t in [i, j] {
+                if self.phase[t].is_none() {
+                    return Err(self.neither_phase(t, &format!("types {i} and {j} interact, but")));
+                }
+            }
+        }
+        self.base.table.init(STYLE, None, false)
+    }
+
+    /// Per type the style acts on, over this rank's owned atoms: [the type's specific heat
+    /// dE/dT per unit mass (the same for every atom of the type), −(the smallest density), −∞];
+    /// −∞ where there are none: what [`Self::dt_estimate`] needs, for the caller's MPI_MAX.
+    fn local_type_stats(&self, p: &Particles, out: &mut [[f64; 3]]) {
+        out.iter_mut().for_each(|o| *o = [f64::NEG_INFINITY; 3]);
+        let Some(s) = self.settings.as_ref() else { return };
+        for k in 0..p.nlocal.min(p.rho.len()) {
+            let t = p.typ[k] as usize;
+            if self.base.table.is_active(p.typ[k]) && t < out.len() {
+                let o = &mut out[t];
+                o[1] = o[1].max(-p.rho[k]);
+                if let Some(c) = p.mass.get(t).and_then(|&m| self.specific_heat(s, t, m)) {
+                    o[0] = o[0].max(c);
+                }
+            }
+        }
+    }
+
+    /// The explicit-diffusion estimate of [`Self::dt_estimate`], as a heat-diffusion limit.
+    fn dt_limits(&self, stats: &[[f64; 3]], three_d: bool) -> Vec<Limit> {
+        let Some(e) = self.dt_estimate(&stats_sides(stats), three_d) else { return Vec::new() };
+        let formula = format!("{} rho c h^2/kappa", dt_estimate_factor(three_d));
+        vec![Limit { kind: LimitKind::HeatDiffusion, formula, dt: e.dt, at: self.side(&e) }]
+    }
+
+    /// The warning to print at setup when `dt` exceeds [`Self::dt_estimate`] (at every setup
+    /// it does); `dt` ≤ 0, the time step is not known: none.
+    fn dt_check(&mut self, stats: &[[f64; 3]], dt: f64, three_d: bool) -> Option<String> {
+        self.dt_warning(&stats_sides(stats), dt, three_d)
+    }
+
+    fn temperature_law(&self) -> Option<&dyn AtomTemperatures> {
+        Some(self)
+    }
+}
+
+impl RatesStyle for HeatGasLiquid {
+    /// One evaluation: adds the exchange to `desph` (local + ghost atoms). `cutsq`: the squared
+    /// cutoffs LAMMPS set ((ntypes+1)²; 0 for pairs a `hybrid` style does not map here).
+    fn compute<L: NeighborList>(
+        &mut self,
+        p: &Particles,
+        out: &mut Rates,
+        list: &L,
+        cutsq: &[f64],
+        three_d: bool,
+        newton: bool,
+        _virial: VirialRequest,
+    ) -> Result<()> {
+        let n1 = self.base.table.n + 1;
+        if self.base.table.n == 0 || cutsq.len() != n1 * n1 || self.kappa.len() != n1 || p.mass.len() != n1 {
+            return Err(UserError(format!(
+                "{STYLE}: lammps-dmp internal error: {} squared cutoffs and {} masses for {} types",
+                cutsq.len(),
+                p.mass.len(),
+                self.base.table.n
+            )));
+        }
+        let desph = &mut *out.desph;
+        if desph.len() < p.x.len() {
+            return Err(UserError(format!("{STYLE}: lammps-dmp internal error: no desph")));
+        }
+        let mean = self.settings_or_err()?.mean;
+        self.fill_temperatures(p)?;
+        let t = &self.base.table;
+        let tab = &TypePairs::new(n1, cutsq, &t.cut, &conductances(&self.kappa, mean), p.mass, &[], None);
+        let temp = &self.temp[..];
+        with_kernel(three_d, self.base.kernel, None, Exchange { tab, p, temp, desph, list, newton });
+        Ok(())
+    }
+}
+
+/// The sides of [`HeatGasLiquid::dt_estimate`] from the global per-type stats of
+/// [`HeatGasLiquid::local_type_stats`]: per type (the smallest density, the specific heat),
+/// None for a type without atoms.
+fn stats_sides(stats: &[[f64; 3]]) -> Vec<Option<(f64, f64)>> {
+    stats.iter().map(|s| ((-s[1]).is_finite() && s[0] > f64::NEG_INFINITY).then_some((-s[1], s[0]))).collect()
+}
+
+impl HeatGasLiquid {
     /// The phases and conductivities of the `ntypes` types, at the first `pair_coeff`.
     fn resolve_phases(&mut self, ntypes: usize) -> Result<()> {
         let s = self
@@ -278,55 +406,6 @@ impl HeatGasLiquid {
         ))
     }
 
-    /// `pair_coeff I J h`; marks the pairs it sets in `setflag` ((ntypes+1)², row-major).
-    pub fn coeff(&mut self, ntypes: usize, words: &[&str], setflag: &mut [i32]) -> Result<()> {
-        Args::new(STYLE, "pair_coeff", words).expect_count(&["I", "J", "h"])?;
-        if self.table.n == 0 {
-            self.resolve_phases(ntypes)?;
-        }
-        let line = self.table.parse_coeff(STYLE, &["I", "J", "h"], 2, ntypes, words, |_| Ok((0.0, None::<()>)))?;
-        // every type of a pair this line sets must have a phase: say so before anything is changed
-        let ((ilo, ihi), (jlo, jhi)) = (line.i, line.j);
-        for i in ilo..=ihi {
-            for j in jlo.max(i)..=jhi {
-                if let Some(t) = [i, j].into_iter().find(|&t| self.phase[t].is_none()) {
-                    return Err(self.neither_phase(t, &format!("pair_coeff {} {} includes", words[0], words[1])));
-                }
-            }
-        }
-        self.table.apply(&line, setflag);
-        Ok(())
-    }
-
-    /// Checks once all coefficients are in (from `init_style`): mirrors the cutoffs, finds the
-    /// types this style acts on, and checks that each has a phase (`pair_style` may have been
-    /// given again since the `pair_coeff`).
-    pub fn init(&mut self) -> Result<()> {
-        if self.table.n == 0 {
-            return Err(UserError(format!("{STYLE}: no pair_coeff given")));
-        }
-        for (i, j, _) in self.table.set_pairs() {
-            for t in [i, j] {
-                if self.phase[t].is_none() {
-                    return Err(self.neither_phase(t, &format!("types {i} and {j} interact, but")));
-                }
-            }
-        }
-        self.table.init(STYLE, None, false)
-    }
-
-    /// The cutoff of a type pair, for LAMMPS' `init_one`.
-    pub fn init_one(&self, i: usize, j: usize) -> Result<f64> {
-        self.table
-            .cut_of(i, j)
-            .ok_or_else(|| UserError(format!("{STYLE}: pair coefficients for types {} {} are not set", i.min(j), i.max(j))))
-    }
-
-    /// cut² of every set pair, 0 for the others (what `Pair::init()` gives a non-hybrid style).
-    pub fn cutsq_of_set_pairs(&self) -> Vec<f64> {
-        self.table.cutsq_of_set_pairs()
-    }
-
     fn settings_or_err(&self) -> Result<&Settings> {
         self.settings.as_ref().ok_or_else(|| UserError(format!("{STYLE}: lammps-dmp internal error: used before pair_style")))
     }
@@ -339,35 +418,35 @@ impl HeatGasLiquid {
         }
     }
 
-    /// The smallest density of the owned atoms of each active type (`out` has ntypes + 1
-    /// entries; +∞ where this rank has none), for the time-step estimate.
-    pub fn local_rho_min(&self, p: &Particles, out: &mut [f64]) {
-        out.iter_mut().for_each(|v| *v = f64::INFINITY);
-        for k in 0..p.nlocal.min(p.rho.len()) {
-            let t = p.typ[k] as usize;
-            if self.table.is_active(p.typ[k]) && t < out.len() {
-                out[t] = out[t].min(p.rho[k]);
-            }
-        }
+    /// Per type, (the smallest density, the specific heat) of a type with atoms, from the
+    /// per-type smallest densities `rho_min` (+∞ for a type without atoms) and masses.
+    pub fn sides(&self, rho_min: &[f64], mass: &[f64]) -> Vec<Option<(f64, f64)>> {
+        let Some(s) = self.settings.as_ref() else { return Vec::new() };
+        (0..rho_min.len())
+            .map(|t| {
+                let (&rho, &m) = (rho_min.get(t)?, mass.get(t)?);
+                rho.is_finite().then_some(())?;
+                Some((rho, self.specific_heat(s, t, m)?))
+            })
+            .collect()
     }
 
     /// The explicit-diffusion time-step estimate dt ≲ 0.1 ρ c h²/κ, taken over every
     /// interacting type pair and both of its sides with the conductivity the pair acts with,
     /// K_ij/2 (κ within a phase; between phases it depends on the mean: the arithmetic one lets
-    /// the better conductor drive the poorer one's particles). `rho_min`: per type, the smallest
-    /// density (+∞ for a type without atoms). None when no pair has atoms on both sides.
-    pub fn dt_estimate(&self, rho_min: &[f64], mass: &[f64], three_d: bool) -> Option<DtEstimate> {
+    /// the better conductor drive the poorer one's particles). `sides`: per type, (the smallest
+    /// density, the specific heat), None for a type without atoms ([`Self::sides`]). None when
+    /// no pair has atoms on both sides.
+    pub fn dt_estimate(&self, sides: &[Option<(f64, f64)>], three_d: bool) -> Option<DtEstimate> {
         let s = self.settings.as_ref()?;
+        let t = &self.base.table;
         let mut best: Option<DtEstimate> = None;
-        for (i, j, k) in self.table.set_pairs() {
-            let h = self.table.cut[k];
+        for (i, j, k) in t.set_pairs() {
+            let h = t.cut[k];
             let k_half = 0.5 * s.mean.conductance(self.kappa[i], self.kappa[j]);
             for (a, b) in [(i, j), (j, i)] {
-                let (Some(&rho), Some(&m)) = (rho_min.get(a), mass.get(a)) else { continue };
-                if !(rho.is_finite() && rho_min.get(b).is_some_and(|r| r.is_finite())) {
-                    continue;
-                }
-                let Some(c) = self.specific_heat(s, a, m) else { continue };
+                let (Some(Some((rho, c))), Some(Some(_))) = (sides.get(a), sides.get(b)) else { continue };
+                let (rho, c) = (*rho, *c);
                 let dt = dt_estimate_factor(three_d) * rho * c * h * h / k_half;
                 if best.is_none_or(|e| dt < e.dt) {
                     best = Some(DtEstimate { dt, itype: a, jtype: b, rho, c, h, kappa: k_half });
@@ -377,32 +456,37 @@ impl HeatGasLiquid {
         best
     }
 
-    /// The warning to print at setup when `dt` exceeds [`Self::dt_estimate`].
-    pub fn dt_warning(&self, rho_min: &[f64], mass: &[f64], dt: f64, three_d: bool) -> Option<String> {
-        let e = self.dt_estimate(rho_min, mass, three_d)?;
-        if dt <= e.dt {
-            return None;
-        }
-        let s = self.settings.as_ref()?;
+    /// Which side of which pair sets the estimate `e`, for messages.
+    fn side(&self, e: &DtEstimate) -> String {
         let phase = |t: usize| self.phase[t].map_or("?", |p| p.name());
-        let side = if e.itype == e.jtype || self.phase[e.itype] == self.phase[e.jtype] {
+        if e.itype == e.jtype || self.phase[e.itype] == self.phase[e.jtype] {
             format!("type {} ({})", e.itype, phase(e.itype))
         } else {
+            let harmonic = self.settings.as_ref().is_some_and(|s| s.mean == MeanKind::Harmonic);
             format!(
                 "type {} ({}) next to type {} ({}), K_ij/2 with mean {}",
                 e.itype,
                 phase(e.itype),
                 e.jtype,
                 phase(e.jtype),
-                if s.mean == MeanKind::Arithmetic { "arithmetic" } else { "harmonic" }
+                if harmonic { "harmonic" } else { "arithmetic" }
             )
-        };
+        }
+    }
+
+    /// The warning to print at setup when `dt` exceeds [`Self::dt_estimate`].
+    pub fn dt_warning(&self, sides: &[Option<(f64, f64)>], dt: f64, three_d: bool) -> Option<String> {
+        let e = self.dt_estimate(sides, three_d)?;
+        if dt <= e.dt {
+            return None;
+        }
         Some(format!(
             "{STYLE}: timestep {dt} exceeds the explicit heat-conduction estimate \
-             dt < {} rho c h^2/kappa = {} for {side} (rho = {}, c = {}, h = {}, kappa = {}) by a factor {}; \
+             dt < {} rho c h^2/kappa = {} for {} (rho = {}, c = {}, h = {}, kappa = {}) by a factor {}; \
              the exchange becomes unstable near it",
             dt_estimate_factor(three_d),
             g6(e.dt),
+            self.side(&e),
             g6(e.rho),
             g6(e.c),
             g6(e.h),
@@ -427,7 +511,7 @@ impl HeatGasLiquid {
         self.temp.resize(nall, 0.0);
         for k in 0..nall {
             let t = p.typ[k] as usize;
-            let phase = match (self.table.is_active(p.typ[k]), self.phase.get(t)) {
+            let phase = match (self.base.table.is_active(p.typ[k]), self.phase.get(t)) {
                 (true, Some(&Some(ph))) => ph,
                 _ => {
                     self.temp[k] = f64::NAN;
@@ -460,41 +544,6 @@ impl HeatGasLiquid {
             }
             self.temp[k] = above_t0;
         }
-        Ok(())
-    }
-
-    /// One evaluation: adds the exchange to `desph` (local + ghost atoms). `cutsq`: the squared
-    /// cutoffs LAMMPS set ((ntypes+1)²; 0 for pairs a `hybrid` style does not map here).
-    pub fn compute<L: NeighborList>(
-        &mut self,
-        p: &Particles,
-        desph: &mut [f64],
-        list: &L,
-        cutsq: &[f64],
-        three_d: bool,
-        newton: bool,
-    ) -> Result<()> {
-        let n1 = self.table.n + 1;
-        if self.table.n == 0 || cutsq.len() != n1 * n1 || self.kappa.len() != n1 || p.mass.len() != n1 {
-            return Err(UserError(format!(
-                "{STYLE}: lammps-dmp internal error: {} squared cutoffs and {} masses for {} types",
-                cutsq.len(),
-                p.mass.len(),
-                self.table.n
-            )));
-        }
-        if desph.len() < p.x.len() {
-            return Err(UserError(format!("{STYLE}: lammps-dmp internal error: no desph")));
-        }
-        let (mean, kernel) = {
-            let s = self.settings_or_err()?;
-            (s.mean, s.kernel)
-        };
-        self.fill_temperatures(p)?;
-        let t = &self.table;
-        let tab = &TypePairs::new(n1, cutsq, &t.cut, &conductances(&self.kappa, mean), p.mass, &[], None);
-        let temp = &self.temp[..];
-        with_kernel(three_d, kernel, None, Exchange { tab, p, temp, desph, list, newton });
         Ok(())
     }
 }

@@ -28,6 +28,7 @@ pub fn ideal_gas_state(rho: f64, esph: f64, mass: f64) -> (f64, f64) {
 impl EquationOfState for IdealGasEos {
     type Coeffs = ();
     const WORDS: &'static [&'static str] = &["I", "J", "viscosity", "h"];
+    const EXAMPLE: &'static [&'static str] = &["*", "*", "0.1", "2.5"];
 
     fn parse(a: &Args) -> Result<(f64, Option<()>)> {
         Ok((a.real(2, "viscosity", Bound::NonNegative)?, None))

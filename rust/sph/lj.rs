@@ -54,6 +54,7 @@ pub fn lennard_jones_lrc(h: f64) -> f64 {
 impl EquationOfState for LjEos {
     type Coeffs = ();
     const WORDS: &'static [&'static str] = &["I", "J", "viscosity", "h"];
+    const EXAMPLE: &'static [&'static str] = &["*", "*", "0.1", "2.5"];
     const READS_CV: bool = true;
     const LONG_RANGE_CORRECTION: Option<fn(f64) -> f64> = Some(lennard_jones_lrc);
 

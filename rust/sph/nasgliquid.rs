@@ -74,6 +74,7 @@ pub fn nasg_sound_speed(rho: f64, e: f64, p: &NasgParams) -> f64 {
 impl EquationOfState for NasgEos {
     type Coeffs = NasgCoeffs;
     const WORDS: &'static [&'static str] = &["I", "J", "c0", "alpha", "h", "Cp", "Cv", "gamma", "Pinf", "b", "q", "qprime"];
+    const EXAMPLE: &'static [&'static str] = &["*", "*", "12.0", "0.1", "2.5", "2.0", "1.5", "1.19", "70", "0.3", "-2", "0.1"];
     const H: usize = 4;
     const PER_TYPE: Option<&'static str> = Some("NASG coefficients c0 Cp Cv gamma Pinf b q qprime");
     const TEMPERATURE: bool = true;

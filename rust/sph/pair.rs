@@ -8,9 +8,8 @@
 //! ([`super::force::ForceStyle`]); `sph/heatconduction` and `sph/rhosum` have their own loops.
 
 pub use super::base::VirialRequest;
-use super::base::{Needs, PairStyle};
+use super::base::{AtomPressureTemperature, AtomTemperatures, Base, Example, Needs, PairStyle, RatesStyle};
 use super::kernel::KernelKind;
-use super::timestep::Limit;
 use super::viscosity::ViscosityRules;
 use super::{NeighborList, Particles, Rates};
 use crate::args::{Result, UserError};
@@ -28,12 +27,56 @@ pub enum PairKind {
     RhoSum,
     HeatConduction,
     NasgLiquid,
+    HeatGasLiquid,
 }
 
-/// The registry: each [`PairKind`] with its LAMMPS name and the type that implements it
-/// ([`PairStyle`]).
+/// What a style's compute does: adds to the rates ([`RatesStyle`]), or sums the density
+/// ([`super::rhosum::RhoSum::rho_sum`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    Rates,
+    Density,
+}
+
+/// The per-atom computes that read a pair style's coefficients, and so apply only to the styles
+/// that have what they read ([`SphPair::serves`]). Crosses the C ABI as `DmpPairCompute`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PairCompute {
+    /// `compute sph/nasg/atom`: an equation of state with a temperature ([`SphPair::nasg_state`])
+    NasgAtom,
+    /// `compute sph/heatgasliquid/t/atom`: temperature laws ([`SphPair::temperature_law`])
+    HeatGasLiquidTAtom,
+}
+
+impl PairCompute {
+    pub const ALL: [PairCompute; 2] = [PairCompute::NasgAtom, PairCompute::HeatGasLiquidTAtom];
+
+    /// The registered styles the compute applies to, their LAMMPS names joined with " or ".
+    pub fn styles(self) -> String {
+        let serving = PairKind::ALL.iter().filter(|&&k| SphPair::new(k).serves(self)).map(|k| k.name());
+        serving.collect::<Vec<_>>().join(" or ")
+    }
+}
+
+/// `role!(rates|density, wanted, yes, no)`: `yes` for a style of the wanted role, else `no`
+/// (the other expression is not compiled for that style, so a style has only its role's methods).
+macro_rules! role {
+    (rates, rates, $yes:expr, $no:expr) => {
+        $yes
+    };
+    (density, density, $yes:expr, $no:expr) => {
+        $yes
+    };
+    ($role:ident, $want:ident, $yes:expr, $no:expr) => {
+        $no
+    };
+}
+
+/// The registry: each [`PairKind`] with its LAMMPS name, its role (`rates` or `density`) and the
+/// type that implements it ([`PairStyle`]).
 macro_rules! pair_styles {
-    ($($kind:ident = $name:literal => $style:ty,)*) => {
+    ($($kind:ident = $name:literal => $role:ident $style:ty,)*) => {
         impl PairKind {
             pub const ALL: [PairKind; [$(stringify!($kind)),*].len()] = [$(PairKind::$kind,)*];
 
@@ -41,6 +84,20 @@ macro_rules! pair_styles {
             pub fn name(self) -> &'static str {
                 match self {
                     $(PairKind::$kind => $name,)*
+                }
+            }
+
+            /// A valid `pair_style` and `pair_coeff` line of the style ([`PairStyle::EXAMPLE`]).
+            pub fn example(self) -> Example {
+                match self {
+                    $(PairKind::$kind => <$style as PairStyle>::EXAMPLE,)*
+                }
+            }
+
+            /// What the style's compute does.
+            pub fn role(self) -> Role {
+                match self {
+                    $(PairKind::$kind => role!($role, rates, Role::Rates, Role::Density),)*
                 }
             }
         }
@@ -65,17 +122,28 @@ macro_rules! pair_styles {
                 }
             };
         }
+
+        /// `by_role!(style, rates|density, s => expression of s, otherwise)`: the expression for
+        /// a style of that role, `otherwise` for the others.
+        macro_rules! by_role {
+            ($s:expr, $want:ident, $x:ident => $body:expr, $no:expr) => {
+                match $s {
+                    $(Style::$kind($x) => role!($role, $want, $body, $no),)*
+                }
+            };
+        }
     };
 }
 
 pair_styles! {
-    TaitWater = "sph/taitwater" => super::taitwater::TaitWater,
-    TaitWaterMorris = "sph/taitwater/morris" => super::taitwater_morris::TaitWaterMorris,
-    IdealGas = "sph/idealgas" => super::idealgas::IdealGas,
-    Lj = "sph/lj" => super::lj::Lj,
-    RhoSum = "sph/rhosum" => super::rhosum::RhoSum,
-    HeatConduction = "sph/heatconduction" => super::heatconduction::HeatConduction,
-    NasgLiquid = "sph/nasgliquid" => super::nasgliquid::NasgLiquid,
+    TaitWater = "sph/taitwater" => rates super::taitwater::TaitWater,
+    TaitWaterMorris = "sph/taitwater/morris" => rates super::taitwater_morris::TaitWaterMorris,
+    IdealGas = "sph/idealgas" => rates super::idealgas::IdealGas,
+    Lj = "sph/lj" => rates super::lj::Lj,
+    RhoSum = "sph/rhosum" => density super::rhosum::RhoSum,
+    HeatConduction = "sph/heatconduction" => rates super::heatconduction::HeatConduction,
+    NasgLiquid = "sph/nasgliquid" => rates super::nasgliquid::NasgLiquid,
+    HeatGasLiquid = "sph/heatgasliquid" => rates super::heatgasliquid::HeatGasLiquid,
 }
 
 /// One instance of an SPH pair style (the handle behind LAMMPS' `Pair` object).
@@ -87,9 +155,11 @@ impl SphPair {
     }
 
     /// `pair_style <name> [nstep] [kernel NAME]`: `sph/rhosum` takes nstep, every style the
-    /// optional kernel (lucy or wendland; for `sph/rhosum` quartic or wendland).
-    pub fn settings(&mut self, words: &[&str]) -> Result<()> {
-        each_style!(&mut self.0, s => s.settings(words))
+    /// optional kernel (lucy or wendland; for `sph/rhosum` quartic or wendland);
+    /// `sph/heatgasliquid` its phases. `ntypes`: the number of atom types, 0 when no simulation
+    /// box exists yet.
+    pub fn settings(&mut self, words: &[&str], ntypes: usize) -> Result<()> {
+        each_style!(&mut self.0, s => s.settings(words, ntypes))
     }
 
     /// The kernel chosen with `pair_style ... kernel`.
@@ -128,20 +198,12 @@ impl SphPair {
         each_style!(&self.0, s => s.local_type_stats(p, out))
     }
 
-    /// The scene's time-step limits from the global per-type stats of
-    /// [`Self::local_type_stats`] (see each style's `dt_limits`).
-    pub fn dt_limits(&self, stats: &[[f64; 3]], three_d: bool) -> Vec<Limit> {
-        each_style!(&self.0, s => s.dt_limits(stats, three_d))
-    }
-
-    /// The time-step check at `run`: the warning to give (once per distinct warning) when `dt`
-    /// exceeds a limit of [`Self::dt_limits`]; keeps the acoustic limit for the ρ ≤ 0 error.
+    /// The time-step check at `run` from the global per-type stats of
+    /// [`Self::local_type_stats`]: the warning to give when `dt` exceeds a limit of the scene
+    /// (each style's `dt_limits`; the force styles keep the acoustic limit for the ρ ≤ 0 error).
     /// `dt` ≤ 0: the time step is not known (a fix such as `fix dt/reset` sets it): no check.
     pub fn dt_check(&mut self, stats: &[[f64; 3]], dt: f64, three_d: bool) -> Option<String> {
-        each_style!(&mut self.0, s => {
-            let limits = if dt > 0.0 { s.dt_limits(stats, three_d) } else { Vec::new() };
-            s.base_mut().dt_check(&limits, dt)
-        })
+        each_style!(&mut self.0, s => s.dt_check(stats, dt, three_d))
     }
 
     /// What the style needs of LAMMPS (its declaration [`PairStyle::NEEDS`]).
@@ -173,25 +235,31 @@ impl SphPair {
         each_style!(&mut self.0, s => s.atom_viscosity_mut())
     }
 
-    /// `compute sph/nasg/atom`: pressure and temperature of each of the `mask.len()` atoms that
-    /// is in the group (`mask & groupbit`) and of a type with coefficients, 0 for the others;
-    /// NaN for both where the equation of state is undefined. Only styles whose equation of
-    /// state defines a temperature have them.
-    #[allow(clippy::too_many_arguments)]
-    pub fn nasg_atom_values(
-        &self,
-        mask: &[i32],
-        groupbit: i32,
-        typ: &[i32],
-        rho: &[f64],
-        esph: &[f64],
-        mass: &[f64],
-        out: &mut [[f64; 2]],
-    ) -> Result<()> {
-        each_style!(&self.0, s => s.pressure_temperature(mask, groupbit, typ, rho, esph, mass, out))
+    /// The pressure and temperature of `compute sph/nasg/atom`, if the style's equation of state
+    /// defines a temperature.
+    pub fn nasg_state(&self) -> Option<&dyn AtomPressureTemperature> {
+        each_style!(&self.0, s => s.nasg_state())
     }
 
-    /// One force evaluation of a force or heat style (not `sph/rhosum`, see [`Self::rho_sum`]).
+    /// The temperature law of `compute sph/heatgasliquid/t/atom`, if the style has one.
+    pub fn temperature_law(&self) -> Option<&dyn AtomTemperatures> {
+        each_style!(&self.0, s => s.temperature_law())
+    }
+
+    /// Whether the per-atom compute `c` applies to this style.
+    pub fn serves(&self, c: PairCompute) -> bool {
+        match c {
+            PairCompute::NasgAtom => self.nasg_state().is_some(),
+            PairCompute::HeatGasLiquidTAtom => self.temperature_law().is_some(),
+        }
+    }
+
+    /// The error of a compute that reads what this style lacks.
+    pub fn lacks(&self, what: &str) -> UserError {
+        UserError(format!("lammps-dmp internal error: {} has no {what}", self.label()))
+    }
+
+    /// One evaluation of a style of the rates role (not `sph/rhosum`, see [`Self::rho_sum`]).
     #[allow(clippy::too_many_arguments)]
     pub fn compute<L: NeighborList>(
         &mut self,
@@ -203,7 +271,7 @@ impl SphPair {
         newton: bool,
         virial: VirialRequest,
     ) -> Result<()> {
-        each_style!(&mut self.0, s => s.compute(p, out, list, cutsq, three_d, newton, virial))
+        by_role!(&mut self.0, rates, s => s.compute(p, out, list, cutsq, three_d, newton, virial), Err(wrong_role(s.base(), "computes no rates")))
     }
 
     /// `sph/rhosum`: recompute the density of the owned atoms when `ntimestep` is a multiple
@@ -225,15 +293,17 @@ impl SphPair {
         ntimestep: i64,
         keep: Option<(&[i32], i32)>,
     ) -> Result<bool> {
-        match &self.0 {
-            Style::RhoSum(s) => s.rho_sum(x, typ, mass, rho, list, cutsq, three_d, local, ntimestep, keep),
-            _ => Err(UserError(format!("lammps-dmp internal error: {} does not sum density", self.label()))),
-        }
+        by_role!(&self.0, density, s => s.rho_sum(x, typ, mass, rho, list, cutsq, three_d, local, ntimestep, keep), Err(wrong_role(s.base(), "does not sum density")))
     }
 
     fn label(&self) -> &str {
         each_style!(&self.0, s => &s.base().label)
     }
+}
+
+/// The error of a call the style's role does not have (the C ABI's handle does not know it).
+fn wrong_role(b: &Base, what: &str) -> UserError {
+    UserError(format!("lammps-dmp internal error: {} {what}", b.label))
 }
 
 #[cfg(test)]

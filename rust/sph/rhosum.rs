@@ -4,13 +4,13 @@
 //! `pair_style sph/rhosum nstep [kernel quartic|wendland]`, `pair_coeff I J h`; the
 //! self-density of type t uses the h of the t–t pair.
 
-use super::base::{parse_kernel, with_kernel, Base, KernelLoop, Needs, PairStyle, VirialRequest};
+use super::base::{parse_kernel, with_kernel, Base, Example, KernelLoop, Needs, PairStyle};
 use super::kernel::{Dim, Kernel, KernelKind};
 use super::loops::{self, TypePairs};
 use super::tally::Tally;
 use super::timestep::Limit;
 use super::viscosity::ViscosityRules;
-use super::{NeighborList, Particles, Rates};
+use super::NeighborList;
 use crate::args::{Args, Result, UserError};
 
 /// `sph/rhosum`.
@@ -23,6 +23,7 @@ pub struct RhoSum {
 impl PairStyle for RhoSum {
     /// The density alone (from the positions and per-type masses).
     const NEEDS: Needs = Needs { rho: true, esph: false, vest: false, cv: false, units: false };
+    const EXAMPLE: Example = Example { settings: &["1"], coeff: &["*", "*", "2.5"] };
 
     fn new(label: String) -> Self {
         let mut base = Base::new(label);
@@ -39,7 +40,7 @@ impl PairStyle for RhoSum {
     }
 
     /// `pair_style sph/rhosum nstep [kernel quartic|wendland]`.
-    fn settings(&mut self, words: &[&str]) -> Result<()> {
+    fn settings(&mut self, words: &[&str], _ntypes: usize) -> Result<()> {
         let a = Args::new(&self.base.label, "pair_style", words);
         if words.len() == 1 || words.len() == 3 {
             self.nstep = a.integer(0, "nstep", 0)?;
@@ -61,19 +62,6 @@ impl PairStyle for RhoSum {
     /// None: the density sum does not limit the time step.
     fn dt_limits(&self, _stats: &[[f64; 3]], _three_d: bool) -> Vec<Limit> {
         Vec::new()
-    }
-
-    fn compute<L: NeighborList>(
-        &mut self,
-        _p: &Particles,
-        _out: &mut Rates,
-        _list: &L,
-        _cutsq: &[f64],
-        _three_d: bool,
-        _newton: bool,
-        _virial: VirialRequest,
-    ) -> Result<()> {
-        Err(UserError("sph/rhosum computes density, not forces".into()))
     }
 }
 

@@ -39,6 +39,7 @@ pub fn tait_b(rho0: f64, c0: f64) -> f64 {
 impl EquationOfState for TaitEos {
     type Coeffs = TaitCoeffs;
     const WORDS: &'static [&'static str] = &["I", "J", "rho0", "c0", "viscosity", "h"];
+    const EXAMPLE: &'static [&'static str] = &["*", "*", "1.0", "10.0", "0.1", "2.5"];
     const PER_TYPE: Option<&'static str> = Some("rho0 and c0");
 
     fn parse(a: &Args) -> Result<(f64, Option<TaitCoeffs>)> {

@@ -5,6 +5,7 @@
 
 use super::{gas_temperature, liquid_temperature, HeatGasLiquid, Phase, STYLE};
 use crate::args::{Result, UserError};
+use crate::sph::base::{AtomSelection, AtomTemperatures};
 
 impl HeatGasLiquid {
     /// The temperature of a particle of type `t` with internal energy `e` (of the particle) and
@@ -16,20 +17,15 @@ impl HeatGasLiquid {
             Phase::Gas => s.gas.as_ref().map(|g| gas_temperature(e, m, g.molar_mass, g.gamma, g.gas_constant)),
         }
     }
+}
 
-    /// The per-atom values of the compute for the `mask.len()` owned atoms: each atom's
-    /// temperature, 0 outside the group `groupbit` and for types in neither phase. `mass`: per
-    /// type, ntypes + 1 entries. The values are reported as they are (a negative temperature,
-    /// which the pair style refuses at its next evaluation, is shown, not hidden).
-    pub fn atom_temperatures(
-        &self,
-        mask: &[i32],
-        groupbit: i32,
-        typ: &[i32],
-        esph: &[f64],
-        mass: &[f64],
-        out: &mut [f64],
-    ) -> Result<()> {
+impl AtomTemperatures for HeatGasLiquid {
+    /// The per-atom values of the compute for the selected owned atoms: each atom's
+    /// temperature, 0 outside the group and for types in neither phase. The values are reported
+    /// as they are (a negative temperature, which the pair style refuses at its next evaluation,
+    /// is shown, not hidden).
+    fn atom_temperatures(&self, atoms: &AtomSelection, esph: &[f64], out: &mut [f64]) -> Result<()> {
+        let AtomSelection { mask, groupbit, typ, mass } = *atoms;
         let n = mask.len();
         if typ.len() < n || esph.len() < n || out.len() < n {
             return Err(UserError("lammps-dmp internal error: per-atom arrays shorter than nlocal".into()));
@@ -58,8 +54,18 @@ impl HeatGasLiquid {
 mod tests {
     use super::*;
 
+    use crate::sph::base::PairStyle;
+
+    fn new() -> HeatGasLiquid {
+        HeatGasLiquid::new(STYLE.into())
+    }
+
+    fn temperatures(s: &HeatGasLiquid, mask: &[i32], typ: &[i32], esph: &[f64], mass: &[f64], out: &mut [f64]) -> Result<()> {
+        s.atom_temperatures(&AtomSelection { mask, groupbit: 1, typ, mass }, esph, out)
+    }
+
     fn style(words: &[&str], ntypes: usize) -> HeatGasLiquid {
-        let mut s = HeatGasLiquid::new();
+        let mut s = new();
         s.settings(words, ntypes).unwrap();
         s
     }
@@ -92,7 +98,7 @@ mod tests {
         let esph = [12.0, 9.0, 40.0, 5.0, -1.0];
         let mask = [1, 1, 1, 1, 2];
         let mut out = [f64::NAN; 5];
-        s.atom_temperatures(&mask, 1, &typ, &esph, &mass, &mut out).unwrap();
+        temperatures(&s, &mask, &typ, &esph, &mass, &mut out).unwrap();
         assert_eq!(out[0], 293.15 + (12.0 - 10.0) / 0.5);
         assert_eq!(out[1], 293.15 + (9.0 - 10.0) / 0.5);
         // 2 * 0.3 * (40 / 0.25) / 8 = 12, written as the law is evaluated
@@ -117,8 +123,8 @@ mod tests {
     fn no_phases_before_the_types_are_known() {
         let s = style(&["liquid", "1", "0.6", "293.15", "0.0", "0.0418", "gas", "2", "0.025"], 0);
         let mut out = [0.0];
-        let e = s.atom_temperatures(&[1], 1, &[1], &[1.0], &[0.0, 1.0], &mut out).unwrap_err();
+        let e = temperatures(&s, &[1], &[1], &[1.0], &[0.0, 1.0], &mut out).unwrap_err();
         assert!(e.0.contains("has no phases yet"), "{}", e.0);
-        assert!(HeatGasLiquid::new().atom_temperatures(&[], 1, &[], &[], &[], &mut []).is_err());
+        assert!(temperatures(&new(), &[], &[], &[], &[], &mut []).is_err());
     }
 }

@@ -57,21 +57,58 @@ impl Cloud {
     }
 }
 
+/// A style with no coefficients, as the registry makes it.
+fn new() -> HeatGasLiquid {
+    <HeatGasLiquid as PairStyle>::new(STYLE.into())
+}
+
+/// One compute, which adds only to `desph`.
+fn exchange<L: NeighborList>(
+    p: &mut HeatGasLiquid,
+    parts: &Particles,
+    desph: &mut [f64],
+    list: &L,
+    cutsq: &[f64],
+    three_d: bool,
+    newton: bool,
+) -> Result<()> {
+    let n = desph.len();
+    let (mut f, mut drho) = (vec![[0.0; 3]; n], vec![0.0; n]);
+    let mut rates = Rates { f: &mut f, drho: &mut drho, desph };
+    p.compute(parts, &mut rates, list, cutsq, three_d, newton, VirialRequest::default())?;
+    assert!(f.iter().all(|f| *f == [0.0; 3]) && drho.iter().all(|d| *d == 0.0), "a heat style changes only desph");
+    Ok(())
+}
+
+/// The estimate from per-type smallest densities and masses.
+fn estimate(p: &HeatGasLiquid, rho_min: &[f64], mass: &[f64], three_d: bool) -> Option<DtEstimate> {
+    p.dt_estimate(&p.sides(rho_min, mass), three_d)
+}
+
+/// The warning from per-type smallest densities and masses.
+fn warning(p: &HeatGasLiquid, rho_min: &[f64], mass: &[f64], dt: f64, three_d: bool) -> Option<String> {
+    p.dt_warning(&p.sides(rho_min, mass), dt, three_d)
+}
+
+fn cutsq_of(p: &HeatGasLiquid) -> Vec<f64> {
+    p.base().table.cutsq_of_set_pairs()
+}
+
 fn style(settings: &[&str], ntypes: usize, coeffs: &[&[&str]]) -> HeatGasLiquid {
-    let mut p = HeatGasLiquid::new();
+    let mut p = new();
     p.settings(settings, ntypes).unwrap();
     let mut flags = vec![0; (ntypes + 1) * (ntypes + 1)];
     for c in coeffs {
         p.coeff(ntypes, c, &mut flags).unwrap();
     }
-    p.init().unwrap();
+    p.init(None).unwrap();
     p
 }
 
 fn eval(p: &mut HeatGasLiquid, c: &Cloud, three_d: bool) -> Vec<f64> {
     let mut desph = vec![0.0; c.x.len()];
-    let cutsq = p.cutsq_of_set_pairs();
-    p.compute(&c.particles(), &mut desph, &c.half_list(), &cutsq, three_d, true).unwrap();
+    let cutsq = cutsq_of(p);
+    exchange(p, &c.particles(), &mut desph, &c.half_list(), &cutsq, three_d, true).unwrap();
     desph
 }
 
@@ -199,7 +236,7 @@ fn one_liquid_phase_is_heat_conduction() {
         assert_eq!(eval(&mut alone, &c, three_d), ours);
         let d = kappa * c.mass[1] / (rho * cp);
         let mut hc = SphPair::new(PairKind::HeatConduction);
-        hc.settings(&["kernel", kernel]).unwrap();
+        hc.settings(&["kernel", kernel], 0).unwrap();
         let mut flags = vec![0; 9];
         hc.coeff(2, &["*", "*", &d.to_string(), "0.4"], &mut flags).unwrap();
         hc.init(None).unwrap();
@@ -235,10 +272,10 @@ fn only_the_pairs_lammps_maps_interact() {
     c.x = vec![[0.0; 3], [0.1, 0.0, 0.0], [0.2, 0.0, 0.0]];
     c.typ = vec![1, 2, 2];
     let mut desph = vec![0.0; 3];
-    let mut cutsq = p.cutsq_of_set_pairs();
+    let mut cutsq = cutsq_of(&p);
     cutsq[3 + 2] = 0.0; // hybrid: 1-2 mapped elsewhere
     cutsq[2 * 3 + 1] = 0.0;
-    p.compute(&c.particles(), &mut desph, &c.half_list(), &cutsq, false, true).unwrap();
+    exchange(&mut p, &c.particles(), &mut desph, &c.half_list(), &cutsq, false, true).unwrap();
     assert_eq!(desph, vec![0.0; 3]);
 }
 
@@ -249,42 +286,42 @@ fn time_step_estimate() {
     let mass = [0.0, 2.0, 1.0];
     let mut rho = vec![f64::INFINITY; 3];
     rho[1] = 1000.0;
-    let e = p.dt_estimate(&rho, &mass, false).unwrap();
+    let e = estimate(&p, &rho, &mass, false).unwrap();
     assert_relative_eq!(e.dt, 0.1 * 1000.0 * (0.01 / 2.0) * 0.25 / 0.6, max_relative = 1e-15);
     assert_eq!((e.itype, e.jtype), (1, 1));
-    assert!(p.dt_warning(&rho, &mass, 0.99 * e.dt, false).is_none());
-    let w = p.dt_warning(&rho, &mass, 1.01 * e.dt, false).unwrap();
+    assert!(warning(&p, &rho, &mass, 0.99 * e.dt, false).is_none());
+    let w = warning(&p, &rho, &mass, 1.01 * e.dt, false).unwrap();
     assert!(w.starts_with("pair_style sph/heatgasliquid: timestep"), "{w}");
     assert!(w.contains(&g6(e.dt)) && w.contains("dt < 0.1 rho c h^2/kappa") && w.contains("by a factor 1.01"), "{w}");
     // 3D: the measured bound is 0.946 of 0.1 rho c h^2/kappa on a lattice (h = 2 dx): 0.09
-    let e3 = p.dt_estimate(&rho, &mass, true).unwrap();
+    let e3 = estimate(&p, &rho, &mass, true).unwrap();
     assert_relative_eq!(e3.dt, 0.9 * e.dt, max_relative = 1e-15);
-    assert!(p.dt_warning(&rho, &mass, 0.95 * e.dt, true).unwrap().contains("dt < 0.09 rho c h^2/kappa"));
+    assert!(warning(&p, &rho, &mass, 0.95 * e.dt, true).unwrap().contains("dt < 0.09 rho c h^2/kappa"));
     assert_eq!(
         (g6(0.0104167), g6(123456.7), g6(1.5e-7), g6(2.0)),
         ("0.0104167".into(), "123457".into(), "1.5e-7".into(), "2".into())
     );
     // no atoms: no estimate
-    assert!(p.dt_estimate(&[f64::INFINITY; 3], &mass, false).is_none());
+    assert!(estimate(&p, &[f64::INFINITY; 3], &mass, false).is_none());
 
     // liquid next to gas: the gas side with K/2; the arithmetic mean makes it much smaller
     let coeffs: &[&[&str]] = &[&["*", "*", "0.5"]];
     let rho = [f64::INFINITY, 1000.0, 0.6];
     let mass = [0.0, 1e-3, 6e-7];
     let cg = 8314.33 / (18.0 * 0.4);
-    let ar = style(&TWO_PHASES, 2, coeffs).dt_estimate(&rho, &mass, false).unwrap();
-    let hm = style(&with(&["mean", "harmonic"]), 2, coeffs).dt_estimate(&rho, &mass, false).unwrap();
+    let ar = estimate(&style(&TWO_PHASES, 2, coeffs), &rho, &mass, false).unwrap();
+    let hm = estimate(&style(&with(&["mean", "harmonic"]), 2, coeffs), &rho, &mass, false).unwrap();
     assert_eq!((ar.itype, ar.jtype), (2, 1));
     assert_relative_eq!(ar.dt, 0.1 * 0.6 * cg * 0.25 / (0.5 * 0.65), max_relative = 1e-14);
     assert_relative_eq!(hm.dt, 0.1 * 0.6 * cg * 0.25 / (2.0 * 0.6 * 0.05 / 0.65), max_relative = 1e-14);
     assert!(ar.dt < hm.dt);
-    let w = style(&TWO_PHASES, 2, coeffs).dt_warning(&rho, &mass, 1e3, false).unwrap();
+    let w = warning(&style(&TWO_PHASES, 2, coeffs), &rho, &mass, 1e3, false).unwrap();
     assert!(w.contains("type 2 (gas) next to type 1 (liquid), K_ij/2 with mean arithmetic"), "{w}");
 }
 
 #[test]
 fn settings_errors_name_the_argument() {
-    let err = |w: &[&str], ntypes: usize| HeatGasLiquid::new().settings(w, ntypes).unwrap_err().0;
+    let err = |w: &[&str], ntypes: usize| new().settings(w, ntypes).unwrap_err().0;
     let s = |edit: &[(usize, &'static str)]| {
         let mut v: Vec<&str> = TWO_PHASES.to_vec();
         for &(k, w) in edit {
@@ -364,13 +401,13 @@ fn settings_errors_name_the_argument() {
 #[test]
 fn coeff_and_init_errors() {
     // pair_style before the box (ntypes 0): the type ranges are checked at the first pair_coeff
-    let mut p = HeatGasLiquid::new();
+    let mut p = new();
     p.settings(&["liquid", "1", "0.6", "300", "2", "0.01", "gas", "4", "0.05"], 0).unwrap();
     let mut flags = vec![0; 16];
     let e = p.coeff(3, &["1", "1", "0.5"], &mut flags).unwrap_err();
     assert!(e.0.contains("pair_style argument 8 (Gtypes) must be an atom type or type range within 1-3, got '4'"), "{}", e.0);
 
-    let mut p = HeatGasLiquid::new();
+    let mut p = new();
     p.settings(&["liquid", "1", "0.6", "300", "2", "0.01", "gas", "2", "0.05"], 0).unwrap();
     let e = p.coeff(3, &["*", "*", "0.5"], &mut flags).unwrap_err();
     assert_eq!(
@@ -387,17 +424,17 @@ fn coeff_and_init_errors() {
     p.coeff(3, &["1", "2", "0.5"], &mut flags).unwrap();
     assert_eq!(flags[4 + 2], 1);
     // a type outside both phases may exist when no pair names it
-    p.init().unwrap();
-    assert_eq!(p.init_one(2, 1).unwrap(), 0.5);
-    assert!(p.init_one(1, 1).unwrap_err().0.contains("pair coefficients for types 1 1 are not set"));
+    p.init(None).unwrap();
+    assert_eq!(p.base().init_one(2, 1).unwrap(), 0.5);
+    assert!(p.base().init_one(1, 1).unwrap_err().0.contains("pair coefficients for types 1 1 are not set"));
     // pair_style again, now without a phase for type 2: caught at init
     p.settings(&["liquid", "1", "0.6", "300", "2", "0.01", "gas", "3", "0.05"], 3).unwrap();
-    let e = p.init().unwrap_err();
+    let e = p.init(None).unwrap_err();
     assert!(e.0.contains("types 1 and 2 interact, but type 2, which is in neither phase"), "{}", e.0);
 
-    let mut q = HeatGasLiquid::new();
+    let mut q = new();
     q.settings(&TWO_PHASES, 2).unwrap();
-    assert!(q.init().unwrap_err().0.contains("no pair_coeff given"));
+    assert!(q.init(None).unwrap_err().0.contains("no pair_coeff given"));
 }
 
 #[test]
@@ -405,8 +442,8 @@ fn a_temperature_out_of_range_names_the_atom() {
     let mut p = style(&TWO_PHASES, 2, &[&["*", "*", "0.5"]]);
     let run = |p: &mut HeatGasLiquid, c: &Cloud| {
         let mut desph = vec![0.0; c.x.len()];
-        let cutsq = p.cutsq_of_set_pairs();
-        p.compute(&c.particles(), &mut desph, &c.half_list(), &cutsq, false, true)
+        let cutsq = cutsq_of(p);
+        exchange(p, &c.particles(), &mut desph, &c.half_list(), &cutsq, false, true)
     };
     let mut c = Cloud::random(4, false, 9, 2, 2.0);
     c.tag = vec![11, 12, 13, 14];
@@ -433,16 +470,16 @@ fn a_temperature_out_of_range_names_the_atom() {
     let mut g = Cloud::random(4, false, 9, 2, 2.0);
     g.esph[3] = -1e9;
     let mut desph = vec![0.0; 4];
-    let cutsq = p.cutsq_of_set_pairs();
+    let cutsq = cutsq_of(&p);
     let mut parts = g.particles();
     parts.nlocal = 3;
-    p.compute(&parts, &mut desph, &g.half_list(), &cutsq, false, false).unwrap();
+    exchange(&mut p, &parts, &mut desph, &g.half_list(), &cutsq, false, false).unwrap();
 }
 
 /// A type outside the only phase stays an error; the gas alone exchanges heat too.
 #[test]
 fn one_phase_alone() {
-    let mut p = HeatGasLiquid::new();
+    let mut p = new();
     p.settings(&["liquid", "1", "0.6", "300", "2", "0.01"], 2).unwrap();
     let mut flags = vec![0; 9];
     let e = p.coeff(2, &["*", "*", "0.5"], &mut flags).unwrap_err();

@@ -6,9 +6,10 @@
 //! arithmetic outside this crate.
 
 use super::*;
-use crate::sph::base::PairStyle;
+use crate::sph::base::{AtomSelection, PairStyle};
 use crate::sph::cloud::*;
 use crate::sph::idealgas::ideal_gas_state;
+use crate::sph::pair::PairCompute;
 use approx::assert_relative_eq;
 
 /// Liquid water, ECOGEN's NASG set (physics.md).
@@ -276,7 +277,8 @@ fn nasgliquid_per_atom_pressure_and_temperature() {
     let esph = [720.0, 610.0, 100.0, 100.0, 100.0];
     let mask = [1, 1, 1, 1, 0];
     let mut out = [[7.0; 2]; 5];
-    p.nasg_atom_values(&mask, 1, &typ, &rho, &esph, &mass, &mut out).unwrap();
+    let atoms = AtomSelection { mask: &mask, groupbit: 1, typ: &typ, mass: &mass };
+    p.nasg_state().unwrap().pressure_temperature(&atoms, &rho, &esph, &mut out).unwrap();
     for i in 0..2 {
         let e = esph[i] / 2.0;
         assert_relative_eq!(out[i][0], nasg_p(rho[i], e), max_relative = 1e-13);
@@ -286,7 +288,10 @@ fn nasgliquid_per_atom_pressure_and_temperature() {
     assert!(out[3][0].is_nan() && out[3][1].is_nan()); // beyond 1/b
     assert_eq!(out[4], [0.0; 2]); // not in the group
     let t = style(PairKind::TaitWater, 1, &[&["1", "1", "1000", "10", "1.0", "0.1"]], &[]);
-    assert!(t.nasg_atom_values(&mask, 1, &typ, &rho, &esph, &mass, &mut out).is_err());
+    // a style whose equation of state has no temperature offers none, and the compute does not apply
+    assert!(t.nasg_state().is_none() && !t.serves(PairCompute::NasgAtom) && p.serves(PairCompute::NasgAtom));
+    assert_eq!(PairCompute::NasgAtom.styles(), "sph/nasgliquid");
+    assert_eq!(PairCompute::HeatGasLiquidTAtom.styles(), "sph/heatgasliquid");
 }
 #[test]
 fn nasgliquid_coefficient_errors_name_the_argument() {

@@ -28,30 +28,31 @@ fn coefficient_errors_name_style_and_argument() {
     assert!(p.init_one(2, 2).is_err());
 
     let mut r = SphPair::new(PairKind::RhoSum);
-    assert!(r.settings(&["-1"]).unwrap_err().0.contains("(nstep) must be an integer >= 0"));
-    let e = r.settings(&[]).unwrap_err().0;
+    assert!(r.settings(&["-1"], 0).unwrap_err().0.contains("(nstep) must be an integer >= 0"));
+    let e = r.settings(&[], 0).unwrap_err().0;
     assert!(e.contains("pair_style expects 1 or 3 arguments (nstep [kernel quartic|wendland]), got 0"), "{e}");
     let mut t = SphPair::new(PairKind::IdealGas);
-    let e = t.settings(&["1"]).unwrap_err().0;
+    let e = t.settings(&["1"], 0).unwrap_err().0;
     assert!(e.contains("pair_style expects 0 or 2 arguments ([kernel lucy|wendland]), got 1"), "{e}");
 }
 #[test]
 fn kernel_keyword() {
-    for kind in PairKind::ALL {
+    // sph/heatgasliquid's keywords are its own (their tests are in rust/sph/heatgasliquid/tests.rs)
+    for kind in PairKind::ALL.into_iter().filter(|&k| k != PairKind::HeatGasLiquid) {
         let mut p = SphPair::new(kind);
         let lead: &[&str] = if kind == PairKind::RhoSum { &["1"] } else { &[] };
         let with = |extra: &[&'static str]| [lead, extra].concat();
         let default = if kind == PairKind::RhoSum { KernelKind::Quartic } else { KernelKind::Lucy };
-        p.settings(&with(&[])).unwrap();
+        p.settings(&with(&[]), 0).unwrap();
         assert_eq!(p.kernel(), default);
-        p.settings(&with(&["kernel", "wendland"])).unwrap();
+        p.settings(&with(&["kernel", "wendland"]), 0).unwrap();
         assert_eq!(p.kernel(), KernelKind::Wendland);
         let standard = default.name();
-        p.settings(&with(&["kernel", standard])).unwrap();
+        p.settings(&with(&["kernel", standard]), 0).unwrap();
         assert_eq!(p.kernel(), default);
-        let e = p.settings(&with(&["kernel", "gauss"])).unwrap_err().0;
+        let e = p.settings(&with(&["kernel", "gauss"]), 0).unwrap_err().0;
         assert!(e.contains(&format!("pair_style kernel must be {standard} or wendland, got 'gauss'")), "{e}");
-        let e = p.settings(&with(&["kernal", "wendland"])).unwrap_err().0;
+        let e = p.settings(&with(&["kernal", "wendland"]), 0).unwrap_err().0;
         assert!(e.contains("unknown keyword 'kernal' (expected kernel)"), "{e}");
         assert!(e.starts_with(&format!("pair_style {}:", kind.name())), "{e}");
     }

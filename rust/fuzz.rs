@@ -18,7 +18,7 @@ use crate::sph::heatgasliquid::{gas_temperature, liquid_temperature, MeanKind};
 use crate::sph::idealgas::*;
 use crate::sph::lj::*;
 use crate::sph::nasgliquid::*;
-use crate::sph::pair::{PairKind, Role, SphPair};
+use crate::sph::pair::{PairKind, Role, Scene, SphPair};
 use crate::sph::taitwater::*;
 use crate::sph::viscosity::{atom_viscosity, ViscosityModel, ViscosityRules};
 
@@ -460,7 +460,9 @@ fn fuzz_pair_styles_refuse_or_return_finite_rates() {
                 let mut out = Rates { f: &mut f, drho: &mut drho, desph: &mut desph };
                 let list = OwnedList { atoms: vec![0, 1], neigh: vec![vec![1], vec![]] };
                 let cutsq = [h * h; 4];
-                let ok = p.compute(&parts, &mut out, &list, &cutsq, three_d, newton, VirialRequest::default()).is_ok();
+                let ok = p
+                    .compute(&parts, &mut out, &Scene { list: &list, cutsq: &cutsq, three_d, newton }, VirialRequest::default())
+                    .is_ok();
                 if ok {
                     let finite = f.iter().flatten().chain(drho.iter()).chain(desph.iter()).all(|v| v.is_finite());
                     // magnitudes a simulation meets (a non-finite or non-positive state must be refused)

@@ -21,6 +21,19 @@ from concurrent.futures import ThreadPoolExecutor
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TARGET = os.path.join(ROOT, "target")
 PLUGIN = os.path.join(TARGET, "release", "libdmpplugin.so")
+def registered_pair_styles():
+    """The LAMMPS names of the SPH pair styles in the Rust core's registry (the `pair_styles!`
+    block of rust/sph/pair.rs), so that a test that covers every style needs no list of its own."""
+    with open(os.path.join(ROOT, "rust", "sph", "pair.rs")) as fh:
+        text = fh.read()
+    block = text[text.index("pair_styles! {"):]
+    block = block[:block.index("\n}")]
+    names = re.findall(r'^\s*\w+ = "([^"]+)" => (?:rates|density) ', block, re.M)
+    if not names:
+        raise AssertionError("no style found in the pair_styles! registry of rust/sph/pair.rs")
+    return names
+
+
 BINARIES = {
     "dmp": os.path.join(ROOT, "bin", "lmp-dmp"),
     "ref": os.path.join(ROOT, "tests", "reference", "lmp-ref"),

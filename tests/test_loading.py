@@ -45,8 +45,8 @@ thermo_modify format float %.15g
 run ${nsteps}
 """
 STEPS = [0, 5, 10, 15, 20]
-PAIR_STYLES = ["sph/taitwater", "sph/taitwater/morris", "sph/idealgas", "sph/lj", "sph/rhosum",
-               "sph/heatconduction", "sph/nasgliquid"]
+# every pair style of the core's registry: one added there is checked here without a change
+PAIR_STYLES = lmptest.registered_pair_styles()
 FIX_STYLES = ["sph", "sph/stationary", "meso", "meso/stationary"]
 COMPUTE_STYLES = ["sph/rho/atom", "sph/e/atom", "sph/t/atom", "meso/rho/atom", "meso/e/atom", "meso/t/atom",
                   "sph/nasg/atom"]

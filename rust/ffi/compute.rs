@@ -1,6 +1,6 @@
-//! The per-atom computes of the SPH state: `compute sph/rho/atom`, `sph/e/atom`, `sph/t/atom`
-//! and `compute sph/nasg/atom` (`compute sph/viscosity/atom` is with the `viscosity` command, and
-//! `compute sph/heatgasliquid/t/atom` with its pair style).
+//! The per-atom computes of the SPH state: `compute sph/rho/atom`, `sph/e/atom`, `sph/t/atom`,
+//! and the computes that read a pair style's coefficients, `compute sph/nasg/atom` and `compute
+//! sph/heatgasliquid/t/atom` (`compute sph/viscosity/atom` is with the `viscosity` command).
 
 use std::ffi::c_int;
 

@@ -37,8 +37,8 @@
 //!
 //! The files: [`boundary`] (the panic boundary, checked pointers, slices and enums), [`handles`]
 //! (the opaque handles, written once), [`views`] (LAMMPS' per-atom arrays and neighbour lists as
-//! the core's views), then the entries by family: [`pair`], [`compute`], [`viscosity`], [`bond`],
-//! [`heatgasliquid`], [`fix`] (with the texts of its errors), [`comm`] (packing
+//! the core's views), then the entries by family: [`pair`] (every SPH pair style, one handle
+//! type), [`compute`], [`viscosity`], [`bond`], [`fix`] (with the texts of its errors), [`comm`] (packing
 //! for LAMMPS' communication) and [`shim`] (the entries that only forward into the C++ shim).
 
 mod bond;

@@ -9,7 +9,7 @@ use super::handles::{create, handle, object, release};
 use super::views::{cutsq_of, particles, raw_list, virial_request, DmpAtoms, DmpNeighList, DmpVirial};
 use super::viscosity::DmpViscosity;
 use crate::args::UserError;
-use crate::sph::pair::{PairCompute, PairKind, SphPair};
+use crate::sph::pair::{PairCompute, PairKind, Scene, SphPair};
 use crate::sph::Rates;
 
 /// An SPH pair style instance, owned by its C++ `Pair`, with its "pair_style <name>" label.
@@ -199,7 +199,12 @@ pub unsafe extern "C" fn dmp_pair_compute(
             let mut out = Rates { f: vec3_mut(a.f, nall), drho: slice_mut(a.drho, nall), desph: slice_mut(a.desph, nall) };
             let req = virial_request(virial, nall);
             let cutsq = cutsq_of(cutsq, a.ntypes);
-            pair.compute(&parts, &mut out, &raw_list(l, nall)?, cutsq, dimension == 3, newton != 0, req)
+            pair.compute(
+                &parts,
+                &mut out,
+                &Scene { list: &raw_list(l, nall)?, cutsq, three_d: dimension == 3, newton: newton != 0 },
+                req,
+            )
         })
     }
 }

@@ -114,21 +114,23 @@ pub trait PairStyle {
     }
 }
 
+/// What a compute runs over besides the atoms: the neighbour list, the squared cutoffs LAMMPS
+/// set ((ntypes+1)²; 0 for the pairs `pair_style hybrid` maps elsewhere), the dimension and
+/// LAMMPS' newton_pair.
+pub struct Scene<'a, L> {
+    pub list: &'a L,
+    pub cutsq: &'a [f64],
+    pub three_d: bool,
+    pub newton: bool,
+}
+
 /// A style whose compute adds to the rates (forces, `drho`, `desph`): every style but the
 /// density sum.
 pub trait RatesStyle: PairStyle {
     /// See [`super::pair::SphPair::compute`].
     #[allow(clippy::too_many_arguments)]
-    fn compute<L: NeighborList>(
-        &mut self,
-        p: &Particles,
-        out: &mut Rates,
-        list: &L,
-        cutsq: &[f64],
-        three_d: bool,
-        newton: bool,
-        virial: VirialRequest,
-    ) -> Result<()>;
+    fn compute<L: NeighborList>(&mut self, p: &Particles, out: &mut Rates, scene: &Scene<L>, virial: VirialRequest)
+        -> Result<()>;
 }
 
 /// The owned atoms a per-atom compute reports on: the first `mask.len()` atoms' masks and types,

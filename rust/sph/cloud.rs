@@ -3,7 +3,7 @@
 //! forms and the conservation checks. Each style's tests sit in its own file.
 
 pub(crate) use crate::sph::kernel::KernelKind;
-pub(crate) use crate::sph::pair::{PairKind, SphPair, VirialRequest};
+pub(crate) use crate::sph::pair::{PairKind, Scene, SphPair, VirialRequest};
 pub(crate) use crate::sph::{OwnedList, Particles, Rates};
 pub(crate) use crate::testing::{half_list, lucy_f, Lcg};
 pub(crate) use crate::vec3::{dot, sub};
@@ -73,7 +73,8 @@ pub(crate) fn eval(pair: &mut SphPair, c: &Cloud, list: &OwnedList, three_d: boo
     let mut o = Out { f: vec![[0.0; 3]; n], drho: vec![0.0; n], desph: vec![0.0; n] };
     let mut rates = Rates { f: &mut o.f, drho: &mut o.drho, desph: &mut o.desph };
     let cutsq = pair.cutsq_of_set_pairs();
-    pair.compute(&c.particles(), &mut rates, list, &cutsq, three_d, true, VirialRequest::default()).unwrap();
+    pair.compute(&c.particles(), &mut rates, &Scene { list, cutsq: &cutsq, three_d, newton: true }, VirialRequest::default())
+        .unwrap();
     o
 }
 

@@ -5,7 +5,8 @@
 //! the kernel, the dimension and the tally, each resolved once).
 
 use super::base::{
-    with_kernel, AtomPressureTemperature, AtomSelection, Base, Example, KernelLoop, Needs, PairStyle, RatesStyle, VirialRequest,
+    with_kernel, AtomPressureTemperature, AtomSelection, Base, Example, KernelLoop, Needs, PairStyle, RatesStyle, Scene,
+    VirialRequest,
 };
 use super::eos::{AtomState, EquationOfState};
 use super::loops::{self, AllPairsAtomViscosity, Inviscid, SomePairsAtomViscosity, TypePairViscosity, TypePairs, Viscous};
@@ -180,12 +181,10 @@ impl<E: EquationOfState, M: ViscousTerm> RatesStyle for ForceStyle<E, M> {
         &mut self,
         p: &Particles,
         out: &mut Rates,
-        list: &L,
-        cutsq: &[f64],
-        three_d: bool,
-        newton: bool,
+        scene: &Scene<L>,
         virial: VirialRequest,
     ) -> Result<()> {
+        let &Scene { list, cutsq, three_d, newton } = scene;
         let per_atom = self.uses_atom_viscosity();
         if !std::mem::take(&mut self.prepared) {
             self.fill_state(p)?;
@@ -474,7 +473,14 @@ mod tests {
         let (mut f, mut dr, mut de) = (vec![[0.0; 3]; n], vec![0.0; n], vec![0.0; n]);
         let mut rates = Rates { f: &mut f, drho: &mut dr, desph: &mut de };
         let cutsq = p.cutsq_of_set_pairs();
-        let e = p.compute(&c.particles(), &mut rates, &c.half_list(), &cutsq, false, true, VirialRequest::default()).unwrap_err();
+        let e = p
+            .compute(
+                &c.particles(),
+                &mut rates,
+                &Scene { list: &c.half_list(), cutsq: &cutsq, three_d: false, newton: true },
+                VirialRequest::default(),
+            )
+            .unwrap_err();
         assert!(e.0.contains("pair_style sph/idealgas: atom 42"), "{}", e.0);
         assert!(e.0.contains("esph = -1"), "{}", e.0);
     }
@@ -589,7 +595,13 @@ mod tests {
                 let mut o = Out { f: vec![[0.0; 3]; n], drho: vec![0.0; n], desph: vec![0.0; n] };
                 let mut r = Rates { f: &mut o.f, drho: &mut o.drho, desph: &mut o.desph };
                 let cutsq = p.cutsq_of_set_pairs();
-                p.compute(&parts, &mut r, &list, &cutsq, true, true, VirialRequest::default()).unwrap();
+                p.compute(
+                    &parts,
+                    &mut r,
+                    &Scene { list: &list, cutsq: &cutsq, three_d: true, newton: true },
+                    VirialRequest::default(),
+                )
+                .unwrap();
                 o
             };
             let (own, from_owners) = (run(None), run(Some(1.0)));
@@ -615,7 +627,12 @@ mod tests {
         let mut rates = Rates { f: &mut f, drho: &mut d, desph: &mut e };
         let cutsq = p.cutsq_of_set_pairs();
         let err = p
-            .compute(&c.particles(), &mut rates, &c.half_list(), &cutsq, false, true, VirialRequest::default())
+            .compute(
+                &c.particles(),
+                &mut rates,
+                &Scene { list: &c.half_list(), cutsq: &cutsq, three_d: false, newton: true },
+                VirialRequest::default(),
+            )
             .unwrap_err()
             .to_string();
         assert!(err.contains("atom 5") && err.contains("T = esph/cv = -") && err.contains("Arrhenius"), "{err}");
@@ -625,7 +642,13 @@ mod tests {
         let mut list = c.half_list();
         list.atoms.truncate(4);
         let mut rates = Rates { f: &mut f, drho: &mut d, desph: &mut e };
-        p.compute(&parts, &mut rates, &list, &cutsq, false, true, VirialRequest::default()).unwrap();
+        p.compute(
+            &parts,
+            &mut rates,
+            &Scene { list: &list, cutsq: &cutsq, three_d: false, newton: true },
+            VirialRequest::default(),
+        )
+        .unwrap();
     }
     /// With zero viscosity on every type pair the loops drop the viscous term (`Inviscid`): the
     /// forces, drho and desph must equal the general loop's, which evaluates the term as zeros.

@@ -3,7 +3,7 @@
 //!
 //! `pair_coeff I J D h`, both per type pair.
 
-use super::base::{with_kernel, Base, Example, KernelLoop, Needs, PairStyle, RatesStyle, VirialRequest};
+use super::base::{with_kernel, Base, Example, KernelLoop, Needs, PairStyle, RatesStyle, Scene, VirialRequest};
 use super::kernel::{Dim, Kernel};
 use super::loops::{self, TypePairs};
 use super::tally::Tally;
@@ -56,12 +56,10 @@ impl RatesStyle for HeatConduction {
         &mut self,
         p: &Particles,
         out: &mut Rates,
-        list: &L,
-        cutsq: &[f64],
-        three_d: bool,
-        newton: bool,
+        scene: &Scene<L>,
         _virial: VirialRequest,
     ) -> Result<()> {
+        let &Scene { list, cutsq, three_d, newton } = scene;
         self.base.check_owned(p)?;
         let tab = &self.base.tables(cutsq, p.mass, &[], None)?;
         with_kernel(three_d, self.base.kernel, None, HeatLoop { tab, p, desph: &mut *out.desph, list, newton });

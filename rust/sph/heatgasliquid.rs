@@ -12,7 +12,7 @@
 //! interfaces between unlike conductivities).
 //! The style changes only desph; the sum of E is conserved to round-off.
 
-use super::base::{with_kernel, AtomTemperatures, Base, Example, KernelLoop, Needs, PairStyle, RatesStyle, VirialRequest};
+use super::base::{with_kernel, AtomTemperatures, Base, Example, KernelLoop, Needs, PairStyle, RatesStyle, Scene, VirialRequest};
 use super::kernel::{Dim, Kernel, KernelKind};
 use super::loops::{self, TypePairs};
 use super::tally::Tally;
@@ -349,12 +349,10 @@ impl RatesStyle for HeatGasLiquid {
         &mut self,
         p: &Particles,
         out: &mut Rates,
-        list: &L,
-        cutsq: &[f64],
-        three_d: bool,
-        newton: bool,
+        scene: &Scene<L>,
         _virial: VirialRequest,
     ) -> Result<()> {
+        let &Scene { list, cutsq, three_d, newton } = scene;
         let n1 = self.base.table.n + 1;
         if self.base.table.n == 0 || cutsq.len() != n1 * n1 || self.kappa.len() != n1 || p.mass.len() != n1 {
             return Err(UserError(format!(

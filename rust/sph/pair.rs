@@ -1,12 +1,14 @@
-//! The registry of the SPH pair styles: one line each, naming the style's kind, its LAMMPS name
-//! and the type that implements it, and [`SphPair`], the instance behind LAMMPS' `Pair`, which
+//! The registry of the SPH pair styles: one line each, naming the style's kind, its LAMMPS name,
+//! its role (adds to the rates, or sums density) and the type that implements it, and [`SphPair`], the instance behind LAMMPS' `Pair`, which
 //! hands each call to its style. It is the one file that names every style; what the styles
 //! share (the interface, tables, checks, loop dispatch) is [`super::base`], which names none.
 //!
 //! The styles themselves are one file each: the force styles are an equation of state
 //! ([`super::eos::EquationOfState`]) with a viscous term over the shared loops
-//! ([`super::force::ForceStyle`]); `sph/heatconduction` and `sph/rhosum` have their own loops.
+//! ([`super::force::ForceStyle`]); `sph/heatconduction`, `sph/heatgasliquid` and `sph/rhosum`
+//! have their own loops.
 
+pub use super::base::Scene;
 pub use super::base::VirialRequest;
 use super::base::{AtomPressureTemperature, AtomTemperatures, Base, Example, Needs, PairStyle, RatesStyle};
 use super::kernel::KernelKind;
@@ -265,13 +267,10 @@ impl SphPair {
         &mut self,
         p: &Particles,
         out: &mut Rates,
-        list: &L,
-        cutsq: &[f64],
-        three_d: bool,
-        newton: bool,
+        scene: &Scene<L>,
         virial: VirialRequest,
     ) -> Result<()> {
-        by_role!(&mut self.0, rates, s => s.compute(p, out, list, cutsq, three_d, newton, virial), Err(wrong_role(s.base(), "computes no rates")))
+        by_role!(&mut self.0, rates, s => s.compute(p, out, scene, virial), Err(wrong_role(s.base(), "computes no rates")))
     }
 
     /// `sph/rhosum`: recompute the density of the owned atoms when `ntimestep` is a multiple

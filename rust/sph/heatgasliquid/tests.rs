@@ -75,7 +75,7 @@ fn exchange<L: NeighborList>(
     let n = desph.len();
     let (mut f, mut drho) = (vec![[0.0; 3]; n], vec![0.0; n]);
     let mut rates = Rates { f: &mut f, drho: &mut drho, desph };
-    p.compute(parts, &mut rates, list, cutsq, three_d, newton, VirialRequest::default())?;
+    p.compute(parts, &mut rates, &Scene { list, cutsq, three_d, newton }, VirialRequest::default())?;
     assert!(f.iter().all(|f| *f == [0.0; 3]) && drho.iter().all(|d| *d == 0.0), "a heat style changes only desph");
     Ok(())
 }
@@ -245,7 +245,13 @@ fn one_liquid_phase_is_heat_conduction() {
         let mut rates = Rates { f: &mut f, drho: &mut dr, desph: &mut theirs };
         let parts = c.particles();
         let cutsq = hc.cutsq_of_set_pairs();
-        hc.compute(&parts, &mut rates, &c.half_list(), &cutsq, three_d, true, VirialRequest::default()).unwrap();
+        hc.compute(
+            &parts,
+            &mut rates,
+            &Scene { list: &c.half_list(), cutsq: &cutsq, three_d, newton: true },
+            VirialRequest::default(),
+        )
+        .unwrap();
         let scale = theirs.iter().fold(0.0f64, |a, b| a.max(b.abs()));
         assert!(scale > 0.0);
         for k in 0..n {

@@ -229,7 +229,14 @@ fn nasg_error(c: &Cloud) -> String {
     let (mut f, mut dr, mut de) = (vec![[0.0; 3]; n], vec![0.0; n], vec![0.0; n]);
     let mut rates = Rates { f: &mut f, drho: &mut dr, desph: &mut de };
     let cutsq = p.cutsq_of_set_pairs();
-    p.compute(&c.particles(), &mut rates, &c.half_list(), &cutsq, false, true, VirialRequest::default()).unwrap_err().0
+    p.compute(
+        &c.particles(),
+        &mut rates,
+        &Scene { list: &c.half_list(), cutsq: &cutsq, three_d: false, newton: true },
+        VirialRequest::default(),
+    )
+    .unwrap_err()
+    .0
 }
 /// ρ at or beyond 1/b, and a negative NASG temperature (e below q + (v − b)P∞, e.g. e < q),
 /// end the run naming the atom, its state and the limit.
@@ -245,7 +252,13 @@ fn nasgliquid_states_outside_the_eos_name_the_atom_and_the_limit() {
     let (mut f, mut dr, mut de) = (vec![[0.0; 3]; 3], vec![0.0; 3], vec![0.0; 3]);
     let cutsq = p.cutsq_of_set_pairs();
     let mut rates = Rates { f: &mut f, drho: &mut dr, desph: &mut de };
-    p.compute(&c.particles(), &mut rates, &c.half_list(), &cutsq, false, true, VirialRequest::default()).unwrap();
+    p.compute(
+        &c.particles(),
+        &mut rates,
+        &Scene { list: &c.half_list(), cutsq: &cutsq, three_d: false, newton: true },
+        VirialRequest::default(),
+    )
+    .unwrap();
     c.rho[1] = 1.0 / 0.3;
     let e = nasg_error(&c);
     assert!(e.starts_with("pair_style sph/nasgliquid: atom 42 has a state its equation of state cannot represent (rho = 3.3333333333333335, esph = 400.0): rho must stay below the covolume limit 1/b = 3.3333333333333335"), "{e}");
@@ -257,7 +270,13 @@ fn nasgliquid_states_outside_the_eos_name_the_atom_and_the_limit() {
     let e_min = -2.0 + (1.0 - 0.3) * 70.0;
     c.esph[1] = m * e_min * (1.0 + 1e-9);
     let mut rates = Rates { f: &mut f, drho: &mut dr, desph: &mut de };
-    p.compute(&c.particles(), &mut rates, &c.half_list(), &cutsq, false, true, VirialRequest::default()).unwrap();
+    p.compute(
+        &c.particles(),
+        &mut rates,
+        &Scene { list: &c.half_list(), cutsq: &cutsq, three_d: false, newton: true },
+        VirialRequest::default(),
+    )
+    .unwrap();
     c.esph[1] = m * e_min * (1.0 - 1e-9);
     let e = nasg_error(&c);
     assert!(e.contains("atom 42 has a state its equation of state cannot represent (rho = 1.0"), "{e}");

@@ -3,7 +3,7 @@
 //! forms and the conservation checks. Each style's tests sit in its own file.
 
 pub(crate) use crate::sph::kernel::KernelKind;
-pub(crate) use crate::sph::pair::{PairKind, SphPair, VirialRequest};
+pub(crate) use crate::sph::pair::{PairKind, Scene, SphPair, VirialRequest};
 pub(crate) use crate::sph::{OwnedList, Particles, Rates};
 pub(crate) use crate::testing::{half_list, lucy_f, Lcg};
 pub(crate) use crate::vec3::{dot, sub};
@@ -73,13 +73,14 @@ pub(crate) fn eval(pair: &mut SphPair, c: &Cloud, list: &OwnedList, three_d: boo
     let mut o = Out { f: vec![[0.0; 3]; n], drho: vec![0.0; n], desph: vec![0.0; n] };
     let mut rates = Rates { f: &mut o.f, drho: &mut o.drho, desph: &mut o.desph };
     let cutsq = pair.cutsq_of_set_pairs();
-    pair.compute(&c.particles(), &mut rates, list, &cutsq, three_d, true, VirialRequest::default()).unwrap();
+    pair.compute(&c.particles(), &mut rates, &Scene { list, cutsq: &cutsq, three_d, newton: true }, VirialRequest::default())
+        .unwrap();
     o
 }
 
 pub(crate) fn style(kind: PairKind, ntypes: usize, coeffs: &[&[&str]], settings: &[&str]) -> SphPair {
     let mut p = SphPair::new(kind);
-    p.settings(settings).unwrap();
+    p.settings(settings, 0).unwrap();
     let mut flags = vec![0; (ntypes + 1) * (ntypes + 1)];
     for c in coeffs {
         p.coeff(ntypes, c, &mut flags).unwrap();
@@ -155,7 +156,7 @@ pub(crate) fn assert_conserves(o: &Out, c: &Cloud, what: &str) {
 
 pub(crate) fn with_laws(kind: PairKind, ntypes: usize, coeffs: &[&[&str]], laws: &[&str]) -> SphPair {
     let mut p = SphPair::new(kind);
-    p.settings(&[]).unwrap();
+    p.settings(&[], 0).unwrap();
     let mut flags = vec![0; (ntypes + 1) * (ntypes + 1)];
     for c in coeffs {
         p.coeff(ntypes, c, &mut flags).unwrap();

@@ -4,7 +4,10 @@
 //! `viscosity` command's laws, and the choice of the monomorphized loop (the viscosity source,
 //! the kernel, the dimension and the tally, each resolved once).
 
-use super::base::{with_kernel, Base, KernelLoop, Needs, PairStyle, VirialRequest};
+use super::base::{
+    with_kernel, AtomPressureTemperature, AtomSelection, Base, Example, KernelLoop, Needs, PairStyle, RatesStyle, Scene,
+    VirialRequest,
+};
 use super::eos::{AtomState, EquationOfState};
 use super::loops::{self, AllPairsAtomViscosity, Inviscid, SomePairsAtomViscosity, TypePairViscosity, TypePairs, Viscous};
 use super::tally::{Tally, VirialTally};
@@ -55,6 +58,7 @@ pub struct ForceStyle<E: EquationOfState, M> {
 
 impl<E: EquationOfState, M: ViscousTerm> PairStyle for ForceStyle<E, M> {
     const NEEDS: Needs = Needs { rho: true, esph: true, vest: true, cv: E::READS_CV, units: true };
+    const EXAMPLE: Example = Example { settings: &[], coeff: E::EXAMPLE };
 
     fn new(label: String) -> Self {
         ForceStyle {
@@ -147,20 +151,15 @@ impl<E: EquationOfState, M: ViscousTerm> PairStyle for ForceStyle<E, M> {
         &mut self.visc_atom
     }
 
-    fn pressure_temperature(
-        &self,
-        mask: &[i32],
-        groupbit: i32,
-        typ: &[i32],
-        rho: &[f64],
-        esph: &[f64],
-        mass: &[f64],
-        out: &mut [[f64; 2]],
-    ) -> Result<()> {
+    fn nasg_state(&self) -> Option<&dyn AtomPressureTemperature> {
+        E::TEMPERATURE.then_some(self as &dyn AtomPressureTemperature)
+    }
+}
+
+impl<E: EquationOfState, M: ViscousTerm> AtomPressureTemperature for ForceStyle<E, M> {
+    fn pressure_temperature(&self, atoms: &AtomSelection, rho: &[f64], esph: &[f64], out: &mut [[f64; 2]]) -> Result<()> {
+        let AtomSelection { mask, groupbit, typ, mass } = *atoms;
         let n = mask.len();
-        if !E::TEMPERATURE {
-            return Err(UserError(format!("lammps-dmp internal error: {} has no NASG state", self.base.label)));
-        }
         if typ.len() < n || rho.len() < n || esph.len() < n || out.len() < n {
             return Err(UserError("lammps-dmp internal error: per-atom arrays shorter than nlocal".into()));
         }
@@ -175,17 +174,17 @@ impl<E: EquationOfState, M: ViscousTerm> PairStyle for ForceStyle<E, M> {
         }
         Ok(())
     }
+}
 
+impl<E: EquationOfState, M: ViscousTerm> RatesStyle for ForceStyle<E, M> {
     fn compute<L: NeighborList>(
         &mut self,
         p: &Particles,
         out: &mut Rates,
-        list: &L,
-        cutsq: &[f64],
-        three_d: bool,
-        newton: bool,
+        scene: &Scene<L>,
         virial: VirialRequest,
     ) -> Result<()> {
+        let &Scene { list, cutsq, three_d, newton } = scene;
         let per_atom = self.uses_atom_viscosity();
         if !std::mem::take(&mut self.prepared) {
             self.fill_state(p)?;
@@ -474,7 +473,14 @@ mod tests {
         let (mut f, mut dr, mut de) = (vec![[0.0; 3]; n], vec![0.0; n], vec![0.0; n]);
         let mut rates = Rates { f: &mut f, drho: &mut dr, desph: &mut de };
         let cutsq = p.cutsq_of_set_pairs();
-        let e = p.compute(&c.particles(), &mut rates, &c.half_list(), &cutsq, false, true, VirialRequest::default()).unwrap_err();
+        let e = p
+            .compute(
+                &c.particles(),
+                &mut rates,
+                &Scene { list: &c.half_list(), cutsq: &cutsq, three_d: false, newton: true },
+                VirialRequest::default(),
+            )
+            .unwrap_err();
         assert!(e.0.contains("pair_style sph/idealgas: atom 42"), "{}", e.0);
         assert!(e.0.contains("esph = -1"), "{}", e.0);
     }
@@ -589,7 +595,13 @@ mod tests {
                 let mut o = Out { f: vec![[0.0; 3]; n], drho: vec![0.0; n], desph: vec![0.0; n] };
                 let mut r = Rates { f: &mut o.f, drho: &mut o.drho, desph: &mut o.desph };
                 let cutsq = p.cutsq_of_set_pairs();
-                p.compute(&parts, &mut r, &list, &cutsq, true, true, VirialRequest::default()).unwrap();
+                p.compute(
+                    &parts,
+                    &mut r,
+                    &Scene { list: &list, cutsq: &cutsq, three_d: true, newton: true },
+                    VirialRequest::default(),
+                )
+                .unwrap();
                 o
             };
             let (own, from_owners) = (run(None), run(Some(1.0)));
@@ -615,7 +627,12 @@ mod tests {
         let mut rates = Rates { f: &mut f, drho: &mut d, desph: &mut e };
         let cutsq = p.cutsq_of_set_pairs();
         let err = p
-            .compute(&c.particles(), &mut rates, &c.half_list(), &cutsq, false, true, VirialRequest::default())
+            .compute(
+                &c.particles(),
+                &mut rates,
+                &Scene { list: &c.half_list(), cutsq: &cutsq, three_d: false, newton: true },
+                VirialRequest::default(),
+            )
             .unwrap_err()
             .to_string();
         assert!(err.contains("atom 5") && err.contains("T = esph/cv = -") && err.contains("Arrhenius"), "{err}");
@@ -625,7 +642,13 @@ mod tests {
         let mut list = c.half_list();
         list.atoms.truncate(4);
         let mut rates = Rates { f: &mut f, drho: &mut d, desph: &mut e };
-        p.compute(&parts, &mut rates, &list, &cutsq, false, true, VirialRequest::default()).unwrap();
+        p.compute(
+            &parts,
+            &mut rates,
+            &Scene { list: &list, cutsq: &cutsq, three_d: false, newton: true },
+            VirialRequest::default(),
+        )
+        .unwrap();
     }
     /// With zero viscosity on every type pair the loops drop the viscous term (`Inviscid`): the
     /// forces, drho and desph must equal the general loop's, which evaluates the term as zeros.
@@ -638,7 +661,7 @@ mod tests {
         /// The style set up with `coeff`, and its rates from the general loop.
         fn viscous<S: PairStyle + GeneralLoop>(coeff: &[&str], c: &Cloud, list: &OwnedList, three_d: bool) -> Out {
             let mut s = S::new("pair_style test".into());
-            s.settings(&[]).unwrap();
+            s.settings(&[], 0).unwrap();
             s.coeff(2, coeff, &mut [0; 9]).unwrap();
             s.init(None).unwrap();
             let n = c.x.len();

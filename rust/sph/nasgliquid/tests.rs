@@ -6,9 +6,10 @@
 //! arithmetic outside this crate.
 
 use super::*;
-use crate::sph::base::PairStyle;
+use crate::sph::base::{AtomSelection, PairStyle};
 use crate::sph::cloud::*;
 use crate::sph::idealgas::ideal_gas_state;
+use crate::sph::pair::PairCompute;
 use approx::assert_relative_eq;
 
 /// Liquid water, ECOGEN's NASG set (physics.md).
@@ -228,7 +229,14 @@ fn nasg_error(c: &Cloud) -> String {
     let (mut f, mut dr, mut de) = (vec![[0.0; 3]; n], vec![0.0; n], vec![0.0; n]);
     let mut rates = Rates { f: &mut f, drho: &mut dr, desph: &mut de };
     let cutsq = p.cutsq_of_set_pairs();
-    p.compute(&c.particles(), &mut rates, &c.half_list(), &cutsq, false, true, VirialRequest::default()).unwrap_err().0
+    p.compute(
+        &c.particles(),
+        &mut rates,
+        &Scene { list: &c.half_list(), cutsq: &cutsq, three_d: false, newton: true },
+        VirialRequest::default(),
+    )
+    .unwrap_err()
+    .0
 }
 /// ρ at or beyond 1/b, and a negative NASG temperature (e below q + (v − b)P∞, e.g. e < q),
 /// end the run naming the atom, its state and the limit.
@@ -244,7 +252,13 @@ fn nasgliquid_states_outside_the_eos_name_the_atom_and_the_limit() {
     let (mut f, mut dr, mut de) = (vec![[0.0; 3]; 3], vec![0.0; 3], vec![0.0; 3]);
     let cutsq = p.cutsq_of_set_pairs();
     let mut rates = Rates { f: &mut f, drho: &mut dr, desph: &mut de };
-    p.compute(&c.particles(), &mut rates, &c.half_list(), &cutsq, false, true, VirialRequest::default()).unwrap();
+    p.compute(
+        &c.particles(),
+        &mut rates,
+        &Scene { list: &c.half_list(), cutsq: &cutsq, three_d: false, newton: true },
+        VirialRequest::default(),
+    )
+    .unwrap();
     c.rho[1] = 1.0 / 0.3;
     let e = nasg_error(&c);
     assert!(e.starts_with("pair_style sph/nasgliquid: atom 42 has a state its equation of state cannot represent (rho = 3.3333333333333335, esph = 400.0): rho must stay below the covolume limit 1/b = 3.3333333333333335"), "{e}");
@@ -256,7 +270,13 @@ fn nasgliquid_states_outside_the_eos_name_the_atom_and_the_limit() {
     let e_min = -2.0 + (1.0 - 0.3) * 70.0;
     c.esph[1] = m * e_min * (1.0 + 1e-9);
     let mut rates = Rates { f: &mut f, drho: &mut dr, desph: &mut de };
-    p.compute(&c.particles(), &mut rates, &c.half_list(), &cutsq, false, true, VirialRequest::default()).unwrap();
+    p.compute(
+        &c.particles(),
+        &mut rates,
+        &Scene { list: &c.half_list(), cutsq: &cutsq, three_d: false, newton: true },
+        VirialRequest::default(),
+    )
+    .unwrap();
     c.esph[1] = m * e_min * (1.0 - 1e-9);
     let e = nasg_error(&c);
     assert!(e.contains("atom 42 has a state its equation of state cannot represent (rho = 1.0"), "{e}");
@@ -276,7 +296,8 @@ fn nasgliquid_per_atom_pressure_and_temperature() {
     let esph = [720.0, 610.0, 100.0, 100.0, 100.0];
     let mask = [1, 1, 1, 1, 0];
     let mut out = [[7.0; 2]; 5];
-    p.nasg_atom_values(&mask, 1, &typ, &rho, &esph, &mass, &mut out).unwrap();
+    let atoms = AtomSelection { mask: &mask, groupbit: 1, typ: &typ, mass: &mass };
+    p.nasg_state().unwrap().pressure_temperature(&atoms, &rho, &esph, &mut out).unwrap();
     for i in 0..2 {
         let e = esph[i] / 2.0;
         assert_relative_eq!(out[i][0], nasg_p(rho[i], e), max_relative = 1e-13);
@@ -286,7 +307,10 @@ fn nasgliquid_per_atom_pressure_and_temperature() {
     assert!(out[3][0].is_nan() && out[3][1].is_nan()); // beyond 1/b
     assert_eq!(out[4], [0.0; 2]); // not in the group
     let t = style(PairKind::TaitWater, 1, &[&["1", "1", "1000", "10", "1.0", "0.1"]], &[]);
-    assert!(t.nasg_atom_values(&mask, 1, &typ, &rho, &esph, &mass, &mut out).is_err());
+    // a style whose equation of state has no temperature offers none, and the compute does not apply
+    assert!(t.nasg_state().is_none() && !t.serves(PairCompute::NasgAtom) && p.serves(PairCompute::NasgAtom));
+    assert_eq!(PairCompute::NasgAtom.styles(), "sph/nasgliquid");
+    assert_eq!(PairCompute::HeatGasLiquidTAtom.styles(), "sph/heatgasliquid");
 }
 #[test]
 fn nasgliquid_coefficient_errors_name_the_argument() {

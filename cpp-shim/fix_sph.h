@@ -20,6 +20,8 @@ class FixSPH : public LAMMPS_NS::Fix {
   void reset_dt() override;
   int pack_forward_comm(int n, int *list, double *buf, int pbc_flag, int *pbc) override;
   void unpack_forward_comm(int n, int first, double *buf) override;
+  // fix sph/stationary (rho and esph only), whichever name the deck gave it
+  bool is_stationary() const { return stationary; }
 
  private:
   bool stationary;

@@ -2,6 +2,7 @@
 #include "fix_sph_fullstationary.h"
 
 #include "dmp_shim.h"
+#include "fix_sph.h"
 
 #include "atom.h"
 #include "error.h"
@@ -9,22 +10,23 @@
 #include "modify.h"
 
 #include <mpi.h>
-#include <cstring>
 #include <string>
 
 using namespace LAMMPS_NS;
 using namespace dmp;
 
 namespace {
+// by the class, not the style's name, so that an alias (meso/...) or a renamed style is the same
 bool is_fullstationary(const Fix *f)
 {
-  return strcmp(f->style, "sph/fullstationary") == 0 || strcmp(f->style, "meso/fullstationary") == 0;
+  return dynamic_cast<const FixSPHFullStationary *>(f) != nullptr;
 }
 
 // fixes that change rho or esph without being time integrators
 bool is_sph_stationary(const Fix *f)
 {
-  return strcmp(f->style, "sph/stationary") == 0 || strcmp(f->style, "meso/stationary") == 0;
+  const auto *sph = dynamic_cast<const FixSPH *>(f);
+  return sph && sph->is_stationary();
 }
 }    // namespace
 

@@ -103,7 +103,7 @@ run             2
         deck = self.DECK.format(rho2=3.0).replace("pair_coeff      1 2 1.0 1.0 0.1 1.5\n", "")
         deck = deck.replace("pair_style      sph/taitwater", "pair_style      hybrid/overlay sph/taitwater zero 1.5")
         deck = deck.replace("pair_coeff      1 1 ", "pair_coeff      1 1 sph/taitwater ")
-        deck = deck.replace("pair_coeff      2 2 ", "pair_coeff      2 2 sph/taitwater ") + ""
+        deck = deck.replace("pair_coeff      2 2 ", "pair_coeff      2 2 sph/taitwater ")
         deck = deck.replace("fix             1 all sph", "pair_coeff      1 2 zero\nfix             1 all sph")
         r = run_ok(self, deck, "ratio-no-contact")
         self.assertEqual([l for l in warnings(r) if "interact with densities" in l], [])

@@ -230,9 +230,22 @@ impl Base {
     /// that use the atoms' viscosities (may be empty), `lrc` gives a style's long-range
     /// correction of a pair from its h (`sph/lj`'s).
     pub fn tables(&self, cutsq: &[f64], mass: &[f64], law: &[bool], lrc: Option<fn(f64) -> f64>) -> Result<TypePairs> {
+        self.tables_with(cutsq, mass, &self.table.transport, law, lrc)
+    }
+
+    /// [`Self::tables`] with a per-pair `transport` ((ntypes + 1)² entries) the style derives
+    /// itself instead of the pair_coeff one (sph/heatgasliquid's conductances).
+    pub fn tables_with(
+        &self,
+        cutsq: &[f64],
+        mass: &[f64],
+        transport: &[f64],
+        law: &[bool],
+        lrc: Option<fn(f64) -> f64>,
+    ) -> Result<TypePairs> {
         let t = &self.table;
         let n1 = t.n + 1;
-        if cutsq.len() != n1 * n1 || mass.len() != n1 {
+        if t.n == 0 || cutsq.len() != n1 * n1 || mass.len() != n1 || transport.len() != n1 * n1 {
             return Err(UserError(format!(
                 "{}: lammps-dmp internal error: {} squared cutoffs and {} masses for {} types",
                 self.label,
@@ -241,7 +254,7 @@ impl Base {
                 t.n
             )));
         }
-        Ok(TypePairs::new(n1, cutsq, &t.cut, &t.transport, mass, law, lrc))
+        Ok(TypePairs::new(n1, cutsq, &t.cut, transport, mass, law, lrc))
     }
 
     /// [`super::pair::SphPair::local_type_stats`] with the style's sound speed `sound(k, type)` and μ/ρ of

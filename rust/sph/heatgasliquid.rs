@@ -353,23 +353,15 @@ impl RatesStyle for HeatGasLiquid {
         _virial: VirialRequest,
     ) -> Result<()> {
         let &Scene { list, cutsq, three_d, newton } = scene;
-        let n1 = self.base.table.n + 1;
-        if self.base.table.n == 0 || cutsq.len() != n1 * n1 || self.kappa.len() != n1 || p.mass.len() != n1 {
-            return Err(UserError(format!(
-                "{STYLE}: lammps-dmp internal error: {} squared cutoffs and {} masses for {} types",
-                cutsq.len(),
-                p.mass.len(),
-                self.base.table.n
-            )));
-        }
+        // the pair conductances in place of a pair_coeff transport (Base::tables_with checks
+        // their size, with the cutoffs' and masses', against the types)
+        let conductance = conductances(&self.kappa, self.settings_or_err()?.mean);
+        let tab = &self.base.tables_with(cutsq, p.mass, &conductance, &[], None)?;
         let desph = &mut *out.desph;
         if desph.len() < p.x.len() {
             return Err(UserError(format!("{STYLE}: lammps-dmp internal error: no desph")));
         }
-        let mean = self.settings_or_err()?.mean;
         self.fill_temperatures(p)?;
-        let t = &self.base.table;
-        let tab = &TypePairs::new(n1, cutsq, &t.cut, &conductances(&self.kappa, mean), p.mass, &[], None);
         let temp = &self.temp[..];
         with_kernel(three_d, self.base.kernel, None, Exchange { tab, p, temp, desph, list, newton });
         Ok(())

@@ -95,8 +95,14 @@ class Run:
     def output(self):
         return self.stdout + self.stderr
 
+    # Open MPI and PMIx prefix their own messages with "[host:pid]"; with 2+ ranks, an MPI_Abort
+    # after LAMMPS' ERROR line can add e.g. "[vm:14407] PMIX ERROR: PMIX_ERR_UNREACH ..." (seen in
+    # the Debian 13 root). Those are the launcher's, not the deck's.
+    _LAUNCHER_LINE = re.compile(r"^\[[^\]\s]+:\d+\] ")
+
     def errors(self):
-        return [l for l in self.output.splitlines() if "ERROR" in l]
+        """The program's lines naming an ERROR (the MPI launcher's own messages left out)."""
+        return [l for l in self.output.splitlines() if "ERROR" in l and not self._LAUNCHER_LINE.match(l)]
 
     def thermo(self):
         """All thermo rows of all runs as lists of floats (header lines start with 'Step')."""

@@ -456,6 +456,18 @@ int dmp_pair_serves(struct DmpPair *p, int which, struct DmpError *err);
 const char *dmp_pair_compute_styles(int which, struct DmpError *err);
 
 /**
+ * The registry's pair styles, for the shim's table of styles (cpp-shim/register.cpp): returns
+ * how many there are (for `index` -1, the count alone); for `index` in 0..that number also writes the style's LAMMPS name (valid
+ * for the process) into `name`, its `DmpPairKind` into `kind` and whether it sums the density
+ * (sph/rhosum's role, a class of its own in the shim) into `sums_density`. -1 and `err` for
+ * a null output pointer.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+ */
+int dmp_pair_registry(int index, const char **name, int *kind, bool *sums_density, struct DmpError *err);
+
+/**
  * The cutoff of types `i`, `j` into `cut`.
  *
  * # Safety

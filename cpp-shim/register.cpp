@@ -32,19 +32,17 @@
 
 #include <dlfcn.h>
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace LAMMPS_NS;
 using namespace dmp;
 
 namespace {
-
-// the SPH pair style of KIND (sph/rhosum has a class of its own)
-template <DmpPairKind KIND> Pair *create_pair(LAMMPS *lmp) { return new PairSPH(lmp, KIND); }
-template <> Pair *create_pair<DmpPairKind_RhoSum>(LAMMPS *lmp) { return new PairSPHRhoSum(lmp); }
 
 // One style: its name, its pre-2020 `meso` alias (null: none, for styles newer than the
 // rename) and its creator, of the type of its kind's registry.
@@ -53,18 +51,48 @@ template <class Creator> struct Entry {
   Creator create;
 };
 
-// The tables of styles, one per kind: a new style is one line here.
-const Entry<Force::PairCreator> pairs[] = {
-    {"sph/taitwater", nullptr, &create_pair<DmpPairKind_TaitWater>},
-    {"sph/taitwater/morris", nullptr, &create_pair<DmpPairKind_TaitWaterMorris>},
-    {"sph/idealgas", nullptr, &create_pair<DmpPairKind_IdealGas>},
-    {"sph/lj", nullptr, &create_pair<DmpPairKind_Lj>},
-    {"sph/rhosum", nullptr, &create_pair<DmpPairKind_RhoSum>},
-    {"sph/heatconduction", nullptr, &create_pair<DmpPairKind_HeatConduction>},
-    {"sph/heatgasliquid", nullptr, &create_pair<DmpPairKind_HeatGasLiquid>},
-    {"sph/nasgliquid", nullptr, &create_pair<DmpPairKind_NasgLiquid>},
-};
+// The pair styles are the Rust core's registry (rust/sph/pair.rs, read through
+// dmp_pair_registry): a creator per DmpPairKind, made for kinds 0..MAX_PAIR_KINDS-1.
+constexpr int MAX_PAIR_KINDS = 32;
+bool sums_density[MAX_PAIR_KINDS];    // sph/rhosum's role: a class of its own
 
+template <int KIND> Pair *create_pair(LAMMPS *lmp)
+{
+  if (sums_density[KIND]) return new PairSPHRhoSum(lmp);
+  return new PairSPH(lmp, (DmpPairKind) KIND);
+}
+
+template <int... K> constexpr std::array<Force::PairCreator, sizeof...(K)> pair_creators(std::integer_sequence<int, K...>)
+{
+  return {{&create_pair<K>...}};
+}
+
+// the table of pair styles, read from the core once
+const std::vector<Entry<Force::PairCreator>> &pair_table()
+{
+  static const std::vector<Entry<Force::PairCreator>> table = [] {
+    static constexpr auto creators = pair_creators(std::make_integer_sequence<int, MAX_PAIR_KINDS>{});
+    std::vector<Entry<Force::PairCreator>> t;
+    DmpError err;
+    int n = dmp_pair_registry(-1, nullptr, nullptr, nullptr, &err);    // the count alone
+    for (int i = 0; i < n; i++) {
+      const char *name = nullptr;
+      int kind = -1;
+      bool density = false;
+      if (dmp_pair_registry(i, &name, &kind, &density, &err) < 0 || kind < 0 || kind >= MAX_PAIR_KINDS) {
+        fprintf(stderr, "lammps-dmp: pair style %d of the core's registry: %s\n", i,
+                kind >= MAX_PAIR_KINDS ? "kind beyond register.cpp's MAX_PAIR_KINDS" : err.text);
+        exit(1);
+      }
+      sums_density[kind] = density;
+      t.push_back({name, nullptr, creators[kind]});
+    }
+    return t;
+  }();
+  return table;
+}
+
+// The tables of the other kinds: a new style is one line here.
 const Entry<Force::BondCreator> bonds[] = {
     {"kv", nullptr, &create_bond_kv},
 };
@@ -100,7 +128,7 @@ const Kind COMPUTE = {"compute", "compute", "lammps-dmp SPH compute"};
 const Kind COMMAND = {"command", "command", "lammps-dmp command"};
 
 // f(kind, name, create) for every name of every entry of `table`
-template <class Creator, size_t N, class F> void each_name(const Entry<Creator> (&table)[N], const Kind &kind, F &f)
+template <class Table, class F> void each_name(const Table &table, const Kind &kind, F &f)
 {
   for (const auto &e : table)
     for (const char *name : {e.name, e.alias})
@@ -111,7 +139,7 @@ template <class Creator, size_t N, class F> void each_name(const Entry<Creator> 
 // "sph/taitwater", its creator): the one walk over the tables, for every way in.
 template <class F> void for_each_style(F f)
 {
-  each_name(pairs, PAIR, f);
+  each_name(pair_table(), PAIR, f);
   each_name(bonds, BOND, f);
   each_name(fixes, FIX, f);
   each_name(computes, COMPUTE, f);
@@ -142,8 +170,9 @@ template <class Style> void set_creator(lammpsplugin_t &p, Style *(*create)(LAMM
 // one) or the registries `clear` rebuilt. Loading twice into the same registries keeps it.
 void start_state_if_fresh(LAMMPS *lmp)
 {
-  auto it = lmp->force->pair_map->find(pairs[0].name);
-  if (it == lmp->force->pair_map->end() || it->second != pairs[0].create) forget_viscosity(lmp);
+  const auto &first = pair_table().at(0);
+  auto it = lmp->force->pair_map->find(first.name);
+  if (it == lmp->force->pair_map->end() || it->second != first.create) forget_viscosity(lmp);
 }
 
 const char *const atom_styles[] = {"sph", "meso"};

@@ -34,6 +34,51 @@ def registered_pair_styles():
     return names
 
 
+# the tables of cpp-shim/register.cpp and the kind of style each holds
+_SHIM_TABLES = {"bonds": "bond", "fixes": "fix", "computes": "compute", "commands": "command"}
+# LAMMPS' own commands that register.cpp replaces by a wrapper with the same syntax (checks
+# before and after LAMMPS' code runs): not lammps-dmp commands
+WRAPPED_LAMMPS_COMMANDS = {"read_restart"}
+
+
+def registered_entries():
+    """[(kind, name, alias or None)] of every style and command the package registers: the pair
+    styles from the core's registry (rust/sph/pair.rs), the others from the tables of
+    cpp-shim/register.cpp, the one place each is written; "atom_style" for the atom style."""
+    out = [("pair", name, None) for name in registered_pair_styles()]
+    with open(os.path.join(ROOT, "cpp-shim", "register.cpp")) as fh:
+        src = fh.read()
+    for m in re.finditer(r"const\s+[\w:<>]+\s+(\w+)\[\]\s*=\s*\{(.*?)\n\};", src, re.S):
+        table, body = m.group(1), m.group(2)
+        if table == "atom_styles":
+            continue
+        if table not in _SHIM_TABLES:
+            raise AssertionError("register.cpp has a table '%s' that tests/lmptest.py does not know: "
+                                 "add it to _SHIM_TABLES" % table)
+        for entry in re.finditer(r"\{\s*\"([^\"]+)\"\s*,\s*(?:\"([^\"]+)\"|nullptr)?\s*,?", body):
+            out.append((_SHIM_TABLES[table], entry.group(1), entry.group(2)))
+    m = re.search(r"atom_styles\[\]\s*=\s*\{([^}]*)\}", src)
+    names = re.findall(r"\"([^\"]+)\"", m.group(1)) if m else []
+    if names:
+        out.append(("atom_style", names[0], names[1] if len(names) > 1 else None))
+    for cmd in re.findall(r"command_map\)\[\"([^\"]+)\"\]", src):
+        if cmd not in WRAPPED_LAMMPS_COMMANDS:
+            out.append(("command", cmd, None))
+    return out
+
+
+def registered_styles(kind):
+    """Every name (aliases included) of the package's styles of `kind` ("pair", "bond", "fix",
+    "compute", "command", "atom_style")."""
+    names = []
+    for k, name, alias in registered_entries():
+        if k == kind:
+            names += [name] + ([alias] if alias else [])
+    if not names:
+        raise AssertionError("no %s style registered (rust/sph/pair.rs, cpp-shim/register.cpp)" % kind)
+    return names
+
+
 BINARIES = {
     "dmp": os.path.join(ROOT, "bin", "lmp-dmp"),
     "ref": os.path.join(ROOT, "tests", "reference", "lmp-ref"),

@@ -36,11 +36,11 @@ import shlex
 import subprocess
 import unittest
 
+from tests import lmptest
 from tests.lmptest import BINARIES, PLUGIN, PYTHON, PYTHON_DIR, ROOT, run, workdir
 
 DOC = os.path.join(ROOT, "doc")
 DECKS = os.path.join(ROOT, "tests", "doc_decks")
-REGISTER = os.path.join(ROOT, "cpp-shim", "register.cpp")
 INSTALLED_PLUGIN = re.compile(r"/usr/lib/[a-z0-9_]+-linux-gnu[a-z0-9_]*/lammps/plugins/libdmpplugin\.so")
 SECTIONS = ["Syntax", "Examples", "Description", "Restrictions", "Related commands", "Default"]
 # pages that document no registered style but must exist
@@ -55,8 +55,6 @@ LINK = re.compile(r"\]\(([^()\s]+)\)")
 # registered styles whose pages are still to be written (issue #6's, by the engineer who wrote
 # the styles): each must get its page, and leave this list when it does
 PENDING = set()
-# the registration tables of register.cpp and the page prefix of each kind of style
-TABLES = {"pairs": "pair", "bonds": "bond", "fixes": "fix", "computes": "compute", "commands": "command"}
 SOURCE_SUFFIX = re.compile(r" \((?:/[^()]*|src/[^()]*|cpp-shim/[^()]*)\.(?:cpp|h):\d+\)$")
 ERROR_PREFIX = re.compile(r"^ERROR(?: on proc \d+)?: ")
 
@@ -66,34 +64,13 @@ ERROR_PREFIX = re.compile(r"^ERROR(?: on proc \d+)?: ")
 
 
 def registered_styles():
-    """[(kind, name, alias or None)] of every style and command register.cpp enters."""
-    with open(REGISTER) as fh:
-        src = fh.read()
-    out = []
-    for m in re.finditer(r"const\s+[\w:<>]+\s+(\w+)\[\]\s*=\s*\{(.*?)\n\};", src, re.S):
-        table, body = m.group(1), m.group(2)
-        if table == "atom_styles":
-            continue
-        if table not in TABLES:
-            raise AssertionError("register.cpp has a table '%s' that tests/test_docs.py does not know: "
-                                 "add it to TABLES" % table)
-        for entry in re.finditer(r"\{\s*\"([^\"]+)\"\s*,\s*(?:\"([^\"]+)\"|nullptr)?\s*,?", body):
-            out.append((TABLES[table], entry.group(1), entry.group(2)))
-    m = re.search(r"atom_styles\[\]\s*=\s*\{([^}]*)\}", src)
-    names = re.findall(r"\"([^\"]+)\"", m.group(1)) if m else []
-    if names:
-        out.append(("atom_style", names[0], names[1] if len(names) > 1 else None))
-    for cmd in re.findall(r"command_map\)\[\"([^\"]+)\"\]", src):
-        if cmd in WRAPPED_LAMMPS_COMMANDS:
-            continue
-        out.append(("command", cmd, None))
-    return out
+    """[(kind, name, alias or None)] of every style and command the package registers."""
+    return lmptest.registered_entries()
 
 
-# LAMMPS' own commands that register.cpp replaces by a wrapper with the same syntax (checks
-# before and after LAMMPS' code runs): not lammps-dmp commands, so no page of their own; the
-# page named here says what the wrapper adds
-WRAPPED_LAMMPS_COMMANDS = {"read_restart": "reliability.md"}
+# the LAMMPS commands register.cpp wraps (lmptest.WRAPPED_LAMMPS_COMMANDS) have no page of
+# their own: the page named here says what the wrapper adds
+WRAPPER_PAGES = {"read_restart": "reliability.md"}
 
 
 def page_of(kind, name):
@@ -312,7 +289,8 @@ class DocPages(unittest.TestCase):
                                   "doc/%s does not name the alias %s" % (page, alias))
         for page in EXTRA_PAGES:
             self.assertIn(page, have)
-        for cmd, page in WRAPPED_LAMMPS_COMMANDS.items():
+        self.assertEqual(set(WRAPPER_PAGES), lmptest.WRAPPED_LAMMPS_COMMANDS)
+        for cmd, page in WRAPPER_PAGES.items():
             with open(os.path.join(DOC, page)) as fh:
                 self.assertIn("`%s`" % cmd, fh.read(), "doc/%s does not say what the %s wrapper adds" % (page, cmd))
         registered = {page_of(k, n) for k, n, _ in styles}

@@ -45,11 +45,12 @@ thermo_modify format float %.15g
 run ${nsteps}
 """
 STEPS = [0, 5, 10, 15, 20]
-# every pair style of the core's registry: one added there is checked here without a change
+# every style of the registries (the core's for pair styles, cpp-shim/register.cpp's for the
+# others): one added there is checked here without a change
 PAIR_STYLES = lmptest.registered_pair_styles()
-FIX_STYLES = ["sph", "sph/stationary", "meso", "meso/stationary"]
-COMPUTE_STYLES = ["sph/rho/atom", "sph/e/atom", "sph/t/atom", "meso/rho/atom", "meso/e/atom", "meso/t/atom",
-                  "sph/nasg/atom"]
+FIX_STYLES = lmptest.registered_styles("fix")
+COMPUTE_STYLES = lmptest.registered_styles("compute")
+BOND_STYLES = lmptest.registered_styles("bond")
 LOAD = "plugin load %s\n" % PLUGIN
 # the upstream plugin command's runs must not inherit a preload of our library
 NO_PRELOAD = {"LD_PRELOAD": ""}
@@ -172,8 +173,8 @@ class OurPluginCommand(Checks):
         self.assertIn("Loaded plugin file " + PLUGIN, r.stdout)
         listed = [l.split(":", 1)[1].strip() for l in r.stdout.splitlines() if l.split(":")[0].strip().isdigit()]
         want = (["pair style plugin " + s for s in PAIR_STYLES] + ["fix style plugin " + s for s in FIX_STYLES]
-                + ["compute style plugin " + s for s in COMPUTE_STYLES])
-        # every style named here (the package may add more, e.g. bond styles), each listed once
+                + ["compute style plugin " + s for s in COMPUTE_STYLES] + ["bond style plugin " + s for s in BOND_STYLES])
+        # every style of the registries (the package may add others, e.g. commands), each listed once
         self.assertEqual(sorted(set(listed) & set(want)), sorted(want))
         self.assertEqual(len(listed), len(set(listed)))
 
@@ -258,6 +259,8 @@ class UpstreamPluginCommand(Checks):
             self.assertIn("fix style plugin %s\n" % s, r.stdout)
         for s in COMPUTE_STYLES:
             self.assertIn("compute style plugin %s\n" % s, r.stdout)
+        for s in BOND_STYLES:
+            self.assertIn("bond style plugin %s\n" % s, r.stdout)
 
     def test_load_twice_is_harmless(self):
         self.assertRan(run(LOAD + LOAD + DECK, binary="pluginref", env=NO_PRELOAD), reference())

@@ -9,7 +9,7 @@ use super::handles::{create, handle, object, release};
 use super::views::{cutsq_of, particles, raw_list, virial_request, DmpAtoms, DmpNeighList, DmpVirial};
 use super::viscosity::DmpViscosity;
 use crate::args::UserError;
-use crate::sph::pair::{PairCompute, PairKind, Scene, SphPair};
+use crate::sph::pair::{PairCompute, PairKind, Role, Scene, SphPair};
 use crate::sph::Rates;
 
 /// An SPH pair style instance, owned by its C++ `Pair`, with its "pair_style <name>" label.
@@ -155,6 +155,37 @@ pub unsafe extern "C" fn dmp_pair_compute_styles(which: c_int, err: *mut DmpErro
             });
             let k = PairCompute::ALL.iter().position(|&x| x == c).expect("ALL has every compute");
             Ok(names[k].as_ptr())
+        })
+    }
+}
+
+/// The registry's pair styles, for the shim's table of styles (cpp-shim/register.cpp): returns
+/// how many there are (for `index` -1, the count alone); for `index` in 0..that number also writes the style's LAMMPS name (valid
+/// for the process) into `name`, its `DmpPairKind` into `kind` and whether it sums the density
+/// (sph/rhosum's role, a class of its own in the shim) into `sums_density`. -1 and `err` for
+/// a null output pointer.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_pair_registry(
+    index: c_int,
+    name: *mut *const c_char,
+    kind: *mut c_int,
+    sums_density: *mut bool,
+    err: *mut DmpError,
+) -> c_int {
+    unsafe {
+        entry(err, || {
+            static NAMES: std::sync::OnceLock<Vec<CString>> = std::sync::OnceLock::new();
+            let names = NAMES
+                .get_or_init(|| PairKind::ALL.iter().map(|k| CString::new(k.name()).expect("style names have no NUL")).collect());
+            if let Some(&k) = usize::try_from(index).ok().and_then(|i| PairKind::ALL.get(i)) {
+                *try_mut(name, "name")? = names[index as usize].as_ptr();
+                *try_mut(kind, "kind")? = k as c_int;
+                *try_mut(sums_density, "sums_density")? = k.role() == Role::Density;
+            }
+            Ok(PairKind::ALL.len() as c_int)
         })
     }
 }

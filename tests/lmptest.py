@@ -79,6 +79,20 @@ def registered_styles(kind):
     return names
 
 
+def square_lattice(nx, ny=None, ntypes=1, units="lj", rho="1.0", upper_type=None, boundary="p p p"):
+    """The opening most 2D test decks share: `units`, dimension 2, atom_style sph, an nx x ny
+    (ny = nx by default) square lattice of spacing 1 filling a box of `ntypes` atom types, every
+    atom of type 1 (those with y >= ny/2 of `upper_type` if given), mass 1 and density `rho`
+    (a value, or a deck's v_name or {placeholder})."""
+    ny = nx if ny is None else ny
+    lines = ["units %s" % units, "dimension 2", "atom_style sph", "boundary %s" % boundary, "lattice sq 1.0",
+             "region box block 0 %d 0 %d -0.5 0.5" % (nx, ny), "create_box %d box" % ntypes, "create_atoms 1 box"]
+    if upper_type is not None:
+        lines += ["region upper block INF INF %g INF INF INF" % (ny / 2), "set region upper type %d" % upper_type]
+    lines += ["mass * 1.0", "set group all sph/rho %s" % rho]
+    return "\n".join(lines) + "\n"
+
+
 BINARIES = {
     "dmp": os.path.join(ROOT, "bin", "lmp-dmp"),
     "ref": os.path.join(ROOT, "tests", "reference", "lmp-ref"),

@@ -12,17 +12,7 @@ import unittest
 
 from tests import lmptest
 
-DECK = """
-units {units}
-atom_style sph
-dimension 2
-boundary p p p
-lattice sq 1.0
-region box block 0 16 0 16 -0.5 0.5
-create_box 1 box
-create_atoms 1 box
-mass 1 1.0
-set group all sph/rho 1.0
+DECK = lmptest.square_lattice(16, units="{units}") + """
 set group all sph/cv 1.0
 variable e atom 1.0+0.5*sin(2*PI*x/16)
 set group all sph/e v_e

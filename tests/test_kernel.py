@@ -10,17 +10,7 @@ from tests import lmptest
 BOX = os.path.join(lmptest.ROOT, "benchmarks", "box.lmp")
 
 # a 2D column of Tait liquid with density summation, as upstream's water_collapse does
-RHOSUM = """
-units lj
-atom_style sph
-dimension 2
-boundary p p p
-lattice sq 1.0
-region box block 0 16 0 16 -0.5 0.5
-create_box 1 box
-create_atoms 1 box
-mass 1 1.0
-set group all sph/rho 1.0
+RHOSUM = lmptest.square_lattice(16) + """
 velocity all create 0.01 87287 loop geom
 pair_style hybrid/overlay sph/rhosum 1 ${rk} sph/taitwater ${fk}
 pair_coeff * * sph/rhosum 2.6

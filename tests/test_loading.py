@@ -19,18 +19,7 @@ from tests import lmptest
 from tests.lmptest import PLUGIN, run, run_python, read_thermo
 
 # 2D Tait water in a periodic box: 256 atoms, 20 steps, thermo every 5 steps at full precision.
-DECK = """\
-variable nsteps index 20
-dimension 2
-units lj
-atom_style sph
-boundary p p p
-lattice sq 1.0
-region box block 0 16 0 16 -0.5 0.5
-create_box 1 box
-create_atoms 1 box
-mass 1 1.0
-set group all sph/rho 1.0
+DECK = "variable nsteps index 20\n" + lmptest.square_lattice(16) + """\
 velocity all create 0.5 4928459 loop geom
 pair_style sph/taitwater
 pair_coeff 1 1 1.0 10.0 0.5 2.5

@@ -39,17 +39,7 @@ WATER_STEPS = None if LONG else 1000
 WATER_BOUND = 0.05
 MEASURED = []
 
-BOX = """\
-units           lj
-dimension       2
-atom_style      sph
-boundary        p p p
-lattice         sq 1.0
-region          box block 0 16 0 16 -0.5 0.5
-create_box      1 box
-create_atoms    1 box
-mass            * 1.0
-set             group all sph/rho {rho}
+BOX = lmptest.square_lattice(16, rho="{rho}") + """\
 set             group all sph/e {e}
 set             group all sph/cv 1.0
 displace_atoms  all random 0.05 0.05 0.0 4471 units box

@@ -176,18 +176,7 @@ class TwoAtoms(unittest.TestCase):
 # --------------------------------------------------------------------------------------------
 # compute sph/nasg/atom under hybrid/overlay, on a group
 
-COMPUTE_DECK = """\
-units           lj
-atom_style      sph
-dimension       2
-boundary        p p p
-lattice         sq 1.0
-region          box block 0 10 0 10 -0.5 0.5
-create_box      2 box
-create_atoms    1 box
-region          upper block INF INF 5 INF INF INF
-set             region upper type 2
-mass            * 1.0
+COMPUTE_DECK = lmptest.square_lattice(10, ntypes=2, upper_type=2) + """\
 variable        r atom 1.0+0.02*sin(2*PI*x/lx)
 set             group all sph/rho v_r
 variable        E atom 400.0+20.0*cos(2*PI*y/ly)
@@ -372,17 +361,7 @@ run             0
 """
 
 
-BELOW_Q_DECK = """\
-units           lj
-atom_style      sph
-dimension       2
-boundary        p p p
-lattice         sq 1.0
-region          box block 0 10 0 10 -0.5 0.5
-create_box      1 box
-create_atoms    1 box
-mass            * 1.0
-set             group all sph/rho 1.0
+BELOW_Q_DECK = lmptest.square_lattice(10) + """\
 set             group all sph/e 400.0
 pair_style      sph/nasgliquid
 pair_coeff      * * {coeff}

@@ -21,16 +21,7 @@ from tests import lmptest
 TARGET = os.path.join(lmptest.TARGET, "panic-test")
 PLUGIN = os.path.join(TARGET, "release", "libdmpplugin.so")
 
-DECK = """\
-dimension 2
-atom_style sph
-boundary p p p
-lattice sq 1.0
-region box block 0 8 0 8 -0.5 0.5
-create_box 1 box
-create_atoms 1 box
-mass * 1.0
-set group all sph/rho 1.0
+DECK = lmptest.square_lattice(8) + """\
 set group all sph/e 1.0
 pair_style sph/taitwater
 pair_coeff * * 1.0 1.0 0.1 1.3

@@ -37,19 +37,10 @@ TYPE_LAWS = {
     3: ("powerlaw", (1.716e-5 / 273.15 ** 0.666, 0.666)),
 }
 
-DECK = """
-dimension       2
-atom_style      sph
-boundary        p p p
-lattice         sq 1.0
-region          box block 0 16 0 16 -0.5 0.5
-create_box      4 box
-create_atoms    1 box
+DECK = lmptest.square_lattice(16, ntypes=4) + """
 set             type 1 type/fraction 2 0.25 771
 set             type 1 type/fraction 3 0.25 772
 set             type 1 type/fraction 4 0.25 773
-mass            * 1.0
-set             group all sph/rho 1.0
 set             type 2 sph/cv 2.0
 set             type 3 sph/cv 0.5
 variable        e0 atom 280.0+80.0*x/lx
@@ -142,21 +133,13 @@ class Laws(unittest.TestCase):
 
 
 # a 4x4 box of atom_style sph at T = 300 whose summed viscosity thermo and print report
-STATE_BOX = """
-dimension       2
-atom_style      sph
-lattice         sq 1.0
-region          box block 0 4 0 4 -0.5 0.5
-create_box      2 box
-create_atoms    1 box
-mass            * 1.0
-set             group all sph/rho 1.0
+STATE_BOX = lmptest.square_lattice(4, ntypes=2) + """
 set             group all sph/e 300.0
 compute         mu all sph/viscosity/atom
 compute         musum all reduce sum c_mu
 thermo_style    custom step c_musum
 """
-STATE_DECK = "{before}" + STATE_BOX.replace("{", "{{").replace("}", "}}") + """
+STATE_DECK = "{before}\n" + STATE_BOX.replace("{", "{{").replace("}", "}}") + """
 run             0
 variable        s equal c_musum
 print           "MUSUM ${{s}}"
@@ -224,16 +207,7 @@ class ConstantLawAB(lmptest.ABCase):
                     self.assertLessEqual(abs(a_ - b_), 1e-12 * scale, "fx")
 
 
-ISOTHERMAL_DECK = """
-dimension       2
-atom_style      sph
-boundary        p p p
-lattice         sq 1.0
-region          box block 0 12 0 12 -0.5 0.5
-create_box      1 box
-create_atoms    1 box
-mass            * 1.0
-set             group all sph/rho 1.0
+ISOTHERMAL_DECK = lmptest.square_lattice(12) + """
 displace_atoms  all random 0.05 0.05 0.0 4417 units lattice
 velocity        all create 0.05 9931 dist gaussian loop geom
 {law}
@@ -264,17 +238,7 @@ class ConstantLawWithoutTemperature(unittest.TestCase):
         self.assertNotEqual(law.thermo(), other.thermo())
 
 
-RESTART_FIRST = """
-dimension       2
-atom_style      sph
-lattice         sq 1.0
-region          box block 0 8 0 8 -0.5 0.5
-create_box      2 box
-create_atoms    1 box
-region          upper block INF INF 4 INF INF INF
-set             region upper type 2
-mass            * 1.0
-set             group all sph/rho 1.0
+RESTART_FIRST = lmptest.square_lattice(8, ntypes=2, upper_type=2) + """
 variable        e0 atom 280.0+40.0*x/lx
 set             group all sph/e v_e0
 displace_atoms  all random 0.05 0.05 0.0 4417 units lattice

@@ -15,18 +15,7 @@ import unittest
 
 from tests import lmptest
 
-BOX_2D = """
-dimension       2
-atom_style      sph
-boundary        p p p
-lattice         sq 1.0
-region          box block 0 8 0 8 -0.5 0.5
-create_box      2 box
-create_atoms    1 box
-region          upper block INF INF 4 INF INF INF
-set             region upper type 2
-mass            * 1.0
-set             group all sph/rho 1.0
+BOX_2D = lmptest.square_lattice(8, ntypes=2, upper_type=2) + """
 set             group all sph/e 1.0
 """
 

@@ -1,21 +1,58 @@
-"""Reading LAMMPS' log files, for the examples' plot scripts (standard library only; the
-examples do not import the test harness)."""
+"""Reading LAMMPS' log files and dumps, for the examples' plot scripts and the tests (standard
+library only; the examples do not import the test harness, the harness imports this)."""
 import re
 
+# a thermo value as LAMMPS prints it (inf and nan included: a blown-up run still parses)
+NUMBER = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^[-+]?(inf|nan)$", re.I)
 
-def thermo(path):
-    """Columns of the thermo rows of the (first) run in a log: {column name: [values]}."""
-    head, rows = None, []
-    with open(path) as fh:
-        for line in fh:
-            w = line.split()
-            if w and w[0] == "Step":
-                head = w
-            elif head and len(w) == len(head) and re.match(r"^\d+$", w[0]):
-                rows.append([float(v) for v in w])
-            elif line.startswith("Loop time"):
-                break
+
+def thermo_blocks(text):
+    """[(header, rows)] of every thermo block of a LAMMPS log or screen text, one a run: the
+    words of its 'Step ...' line and its rows as floats, up to 'Loop time' or an ERROR line."""
+    blocks, cur = [], None
+    for line in text.splitlines():
+        words = line.split()
+        if words and words[0] == "Step":
+            cur = (words, [])
+            blocks.append(cur)
+        elif cur is not None:
+            if words and len(words) == len(cur[0]) and all(NUMBER.match(w) for w in words):
+                cur[1].append([float(w) for w in words])
+            elif line.startswith("Loop time") or line.startswith("ERROR"):
+                cur = None
+    return blocks
+
+
+def columns(block):
+    """One thermo block as {column name: [values]}."""
+    head, rows = block
     return {n: [r[k] for r in rows] for k, n in enumerate(head)}
+
+
+def thermo(path, run=0):
+    """Columns of the thermo rows of one run in a log (the first by default, -1 the last):
+    {column name: [values]}."""
+    with open(path) as fh:
+        blocks = thermo_blocks(fh.read())
+    if not blocks:
+        raise SystemExit(f"{path}: no thermo rows")
+    return columns(blocks[run])
+
+
+def tagged_parameters(text, tag, path="the log"):
+    """The words of a deck's `print "tag: name value name value ..."` line as {name: value},
+    values as floats where they are numbers."""
+    m = re.search(r"^%s: (.*)$" % re.escape(tag), text, re.M)
+    if not m:
+        raise SystemExit(f"{path}: no '{tag}:' line (not a log of in.{tag}?)")
+    w = m.group(1).split()
+    params = {}
+    for k in range(0, len(w) - 1, 2):
+        try:
+            params[w[k]] = float(w[k + 1])
+        except ValueError:
+            params[w[k]] = w[k + 1]
+    return params
 
 
 def dump_frames(path):

@@ -20,7 +20,7 @@ use crate::sph::lj::*;
 use crate::sph::nasgliquid::*;
 use crate::sph::pair::{PairKind, Role, Scene, SphPair};
 use crate::sph::taitwater::*;
-use crate::sph::viscosity::{atom_viscosity, ViscosityModel, ViscosityRules};
+use crate::sph::viscosity::{atom_viscosity, ViscosityModel, ViscosityRules, LAWS};
 
 /// Cases per property: `DMP_FUZZ_CASES`, default 2000.
 pub fn cases() -> u32 {
@@ -253,15 +253,24 @@ fn fuzz_viscosity_command() {
 }
 
 fn model() -> impl Strategy<Value = ViscosityModel> {
-    let any_finite = || prop_oneof![-1e3f64..1e3, any::<f64>().prop_filter("finite", |v| v.is_finite())];
-    let non_neg = || prop_oneof![0.0f64..1e3, (0.0f64..1.0).prop_map(|v| v * f64::MAX)];
-    prop_oneof![
-        (non_neg(), any_finite(), any_finite(), any_finite()).prop_map(|(a, b, c, d)| ViscosityModel::Andrade { a, b, c, d }),
-        (non_neg(), any_finite()).prop_map(|(c1, c2)| ViscosityModel::Arrhenius { c1, c2 }),
-        (non_neg(), non_neg()).prop_map(|(c1, c2)| ViscosityModel::Sutherland { c1, c2 }),
-        (non_neg(), any_finite()).prop_map(|(b, n)| ViscosityModel::PowerLaw { b, n }),
-        non_neg().prop_map(|a| ViscosityModel::Constant { a }),
-    ]
+    // every law of the table (a new one included, with no list here), its parameters drawn
+    // within the bounds its entry declares
+    let any_finite = || prop_oneof![-1e3f64..1e3, any::<f64>().prop_filter("finite", |v| v.is_finite())].boxed();
+    let non_neg = || prop_oneof![0.0f64..1e3, (0.0f64..1.0).prop_map(|v| v * f64::MAX)].boxed();
+    (0..LAWS.len()).prop_flat_map(move |k| {
+        let law = &LAWS[k];
+        let params: Vec<BoxedStrategy<f64>> = law
+            .params
+            .iter()
+            .map(|&(_, bound)| match bound {
+                Bound::Any => any_finite(),
+                Bound::NonNegative => non_neg(),
+                Bound::Positive => non_neg().prop_filter("positive", |v| *v > 0.0).boxed(),
+                Bound::Above(lo) => non_neg().prop_map(move |v| lo + v).prop_filter("above", move |v| *v > lo).boxed(),
+            })
+            .collect();
+        params.prop_map(move |v| (law.build)(&v))
+    })
 }
 
 /// A viscosity the pair styles use is finite and >= 0; anything else is reported as a fault.

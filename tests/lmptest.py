@@ -20,7 +20,11 @@ from concurrent.futures import ThreadPoolExecutor
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TARGET = os.path.join(ROOT, "target")
+sys.path.insert(0, os.path.join(ROOT, "examples"))
+import lammps_log  # noqa: E402  (the examples' log and dump readers, standard library only)
 PLUGIN = os.path.join(TARGET, "release", "libdmpplugin.so")
+
+
 def registered_pair_styles():
     """The LAMMPS names of the SPH pair styles in the Rust core's registry (the `pair_styles!`
     block of rust/sph/pair.rs), so that a test that covers every style needs no list of its own."""
@@ -257,21 +261,11 @@ def parse_thermo(text):
 def read_dump(path):
     """A LAMMPS `dump custom` text file: list of snapshots, each {column: [values]} sorted by id."""
     snaps = []
-    with open(path) as fh:
-        lines = fh.read().splitlines()
-    k = 0
-    while k < len(lines):
-        if lines[k].startswith("ITEM: TIMESTEP"):
-            n = int(lines[k + 3])
-            cols = lines[k + 8].split()[2:]
-            body = [l.split() for l in lines[k + 9 : k + 9 + n]]
-            idcol = cols.index("id") if "id" in cols else None
-            if idcol is not None:
-                body.sort(key=lambda r: int(r[idcol]))
-            snaps.append({c: [float(r[i]) for r in body] for i, c in enumerate(cols)})
-            k += 9 + n
-        else:
-            k += 1
+    for _, cols in lammps_log.dump_frames(path):
+        if "id" in cols:
+            order = sorted(range(len(cols["id"])), key=lambda k: cols["id"][k])
+            cols = {c: [v[k] for k in order] for c, v in cols.items()}
+        snaps.append(cols)
     return snaps
 
 
@@ -374,24 +368,10 @@ def our_deck(filename, styles, skip_thermo=None, **variables):
 COMPUTES = ["compute sph/rho/atom", "compute sph/e/atom", "compute sph/t/atom", "atom_style sph"]
 
 
-NUMBER = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^[-+]?(inf|nan)$", re.I)
-
-
 def thermo_blocks(text):
     """[(header, rows)] of every thermo block in a LAMMPS screen output, except blocks that
     print only the step (the priming run of ab_output.lmp)."""
-    blocks, cur = [], None
-    for line in text.splitlines():
-        words = line.split()
-        if words and words[0] == "Step":
-            cur = (words, [])
-            blocks.append(cur)
-        elif cur is not None:
-            if words and all(NUMBER.match(w) for w in words) and len(words) == len(cur[0]):
-                cur[1].append([float(w) for w in words])
-            elif line.startswith("Loop time"):
-                cur = None
-    return [b for b in blocks if len(b[0]) > 1]
+    return [b for b in lammps_log.thermo_blocks(text) if len(b[0]) > 1]
 
 
 def thermo_column_diff(a, b, floor_frac=THERMO_FLOOR):

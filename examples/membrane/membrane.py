@@ -34,6 +34,8 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 DECK = os.path.join(HERE, "in.membrane")
+sys.path.insert(0, os.path.dirname(HERE))
+from lammps_log import columns, dump_frames, tagged_parameters, thermo_blocks  # noqa: E402
 
 PRESETS = {
     "compare": dict(nx=10, tend=0.08, bonds=("harmonic", "kv"), np=1, samedt="yes"),
@@ -41,7 +43,6 @@ PRESETS = {
     "showcase": dict(nx=30, tend=0.08, bonds=("harmonic",), np=2, samedt="no"),
 }
 THETA = 75.0  # the deck's design half-angle (degrees)
-NUM = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-?nan$|^-?inf$", re.I)
 
 
 def design_bulge(theta_deg=THETA):
@@ -53,55 +54,18 @@ def read_log(path):
     """The deck's 'membrane:' parameters and the thermo columns of its run."""
     with open(path) as fh:
         text = fh.read()
-    m = re.search(r"^membrane: (.*)$", text, re.M)
-    if not m:
-        raise SystemExit(f"{path}: no 'membrane:' line (not a log of in.membrane?)")
-    w = m.group(1).split()
-    params = {}
-    for k in range(0, len(w) - 1, 2):
-        try:
-            params[w[k]] = float(w[k + 1])
-        except ValueError:
-            params[w[k]] = w[k + 1]
-    head, rows = None, []
-    for line in text.splitlines():
-        words = line.split()
-        if words and words[0] == "Step":
-            head, rows = words, []
-        elif head is not None:
-            if len(words) == len(head) and all(NUM.match(x) for x in words):
-                rows.append([float(x) for x in words])
-            elif line.startswith("Loop time") or line.startswith("ERROR"):
-                break
-    if not rows:
+    blocks = thermo_blocks(text)
+    if not blocks or not blocks[0][1]:
         raise SystemExit(f"{path}: no thermo rows")
-    return params, {n: [r[k] for r in rows] for k, n in enumerate(head)}
+    return tagged_parameters(text, "membrane", path), columns(blocks[0])
 
 
 def read_dump(path):
     """Frames of membrane.dump: list of (step, {id: (type, mol, x, y)})."""
-    frames = []
     if not os.path.exists(path):
-        return frames
-    with open(path) as fh:
-        lines = fh.read().splitlines()
-    k = 0
-    while k < len(lines):
-        if lines[k].startswith("ITEM: TIMESTEP"):
-            step = int(lines[k + 1])
-            n = int(lines[k + 3])
-            cols = lines[k + 8].split()[2:]
-            ix = {c: j for j, c in enumerate(cols)}
-            atoms = {}
-            for line in lines[k + 9:k + 9 + n]:
-                v = line.split()
-                atoms[int(v[ix["id"]])] = (int(v[ix["type"]]), int(v[ix["mol"]]),
-                                           float(v[ix["x"]]), float(v[ix["y"]]))
-            frames.append((step, atoms))
-            k += 9 + n
-        else:
-            k += 1
-    return frames
+        return []
+    return [(step, {int(i): (int(t), int(m), x, y) for i, t, m, x, y in zip(c["id"], c["type"], c["mol"], c["x"], c["y"])})
+            for step, c in dump_frames(path)]
 
 
 def membrane_curve(atoms):

@@ -38,6 +38,8 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 DECK = os.path.join(HERE, "in.nasg_cavity")
+sys.path.insert(0, os.path.dirname(HERE))
+from lammps_log import columns, tagged_parameters, thermo_blocks  # noqa: E402
 
 PRESETS = {
     # R0/a = 8: 23 000 particles, 8 600 steps; about 1 min on 2 cores (CI)
@@ -80,32 +82,15 @@ def rayleigh_radius(t, lam):
     return 0.5 * (lo + hi)
 
 
-NUM = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
-
-
 def read_log(path):
     """The deck's parameters (its 'nasg_cavity:' line) and the thermo rows of its last run."""
     with open(path) as fh:
         text = fh.read()
-    m = re.search(r"^nasg_cavity: (.*)$", text, re.M)
-    if not m:
-        raise SystemExit(f"{path}: no 'nasg_cavity:' line (not a log of in.nasg_cavity?)")
-    w = m.group(1).split()
-    params = {w[k]: float(w[k + 1]) for k in range(0, len(w) - 1, 2)}
-    blocks, cur = [], None
-    for line in text.splitlines():
-        words = line.split()
-        if words and words[0] == "Step":
-            cur = (words, [])
-            blocks.append(cur)
-        elif cur is not None:
-            if words and len(words) == len(cur[0]) and all(NUM.match(x) for x in words):
-                cur[1].append([float(x) for x in words])
-            elif line.startswith("Loop time") or line.startswith("ERROR"):
-                cur = None
-    head, rows = blocks[-1]
-    cols = {name: [r[k] for r in rows] for k, name in enumerate(head)}
-    return params, cols
+    params = tagged_parameters(text, "nasg_cavity", path)
+    blocks = thermo_blocks(text)
+    if not blocks:
+        raise SystemExit(f"{path}: no thermo rows")
+    return params, columns(blocks[-1])
 
 
 def crossing(ts, rs, x):

@@ -6,11 +6,12 @@ the water coloured by its density, the walls grey, into DIR/water_collapse.png.
 Usage: plot.py [DIR]   (default target/examples/water_collapse). Needs python3-matplotlib.
 """
 import os
-import re
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.dirname(HERE))
+from lammps_log import thermo_blocks  # noqa: E402
 
 
 def frame_offsets(path):
@@ -51,20 +52,9 @@ def read_frame(path, pos):
 
 def step_times(log):
     """Step -> time from the thermo rows of log.lammps (the deck resets dt as it goes)."""
-    times, head = {}, None
     with open(log) as fh:
-        for line in fh:
-            w = line.split()
-            if w and w[0] == "Step":
-                head = w
-            elif head and len(w) == len(head) and re.match(r"^\d+$", w[0]):
-                try:
-                    times[int(w[0])] = float(w[head.index("Time")])
-                except ValueError:
-                    pass
-            elif line.startswith("Loop time"):
-                head = None
-    return times
+        blocks = thermo_blocks(fh.read())
+    return {int(r[0]): r[head.index("Time")] for head, rows in blocks if "Time" in head for r in rows}
 
 
 def main():

@@ -97,6 +97,16 @@ def square_lattice(nx, ny=None, ntypes=1, units="lj", rho="1.0", upper_type=None
     return "\n".join(lines) + "\n"
 
 
+def kv_pair(k, b, units="lj"):
+    """Two atoms of mass 1, 8.8 apart along x in a 10 x 10 x 10 box, joined by a `bond_style kv`
+    bond of spring constant `k`, rest length 1 and dashpot `b` (values, or a deck's
+    placeholders), with `comm_modify vel yes` (the dashpot reads the ghosts' velocities)."""
+    return "\n".join(["units %s" % units, "atom_style bond", "boundary p p p", "region box block 0 10 -5 5 -5 5",
+                      "create_box 1 box bond/types 1 extra/bond/per/atom 1", "create_atoms 1 single 0.6 0 0 units box",
+                      "create_atoms 1 single 9.4 0 0 units box", "mass 1 1.0", "bond_style kv",
+                      "bond_coeff 1 %s 1.0 %s" % (k, b), "create_bonds single/bond 1 1 2", "comm_modify vel yes"]) + "\n"
+
+
 BINARIES = {
     "dmp": os.path.join(ROOT, "bin", "lmp-dmp"),
     "ref": os.path.join(ROOT, "tests", "reference", "lmp-ref"),
@@ -392,6 +402,13 @@ def thermo_column_diff(a, b, floor_frac=THERMO_FLOOR):
         if d > worst:
             worst, where = d, k
     return worst, where
+
+
+def thermo_diff(a, b, floor_frac=1e-12):
+    """Worst relative difference of two thermo tables (same rows), entry by entry, over every
+    column, with the floor of `thermo_column_diff` (by default 1e-12 of each column's scale,
+    for entries that pass through zero)."""
+    return max(thermo_column_diff([r[c] for r in a], [r[c] for r in b], floor_frac)[0] for c in range(len(a[0])))
 
 
 def record(styles, kind, diff, where):

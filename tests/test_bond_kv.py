@@ -30,7 +30,7 @@ import unittest
 from concurrent.futures import ThreadPoolExecutor
 
 from tests import lmptest
-from tests.lmptest import max_abs_diff_scaled, read_dump, run
+from tests.lmptest import max_abs_diff_scaled, read_dump, run, thermo_diff
 
 THERMO = "thermo_modify norm no format float %.17g"
 POOL = ThreadPoolExecutor(max_workers=2)  # runs are short; overlap their start-up
@@ -44,18 +44,6 @@ def run_all(jobs):
 def check_ok(test, r, what):
     test.assertEqual(r.rc, 0, "%s failed (rc %d):\n%s" % (what, r.rc, r.output[-3000:]))
     test.assertEqual(r.errors(), [], what)
-
-
-def thermo_diff(a, b):
-    """Worst relative difference of two thermo tables (same rows), entry by entry, with a
-    floor of 1e-12 of each column's scale for entries that pass through zero."""
-    worst = 0.0
-    for col in range(len(a[0])):
-        ca, cb = [row[col] for row in a], [row[col] for row in b]
-        scale = max(abs(v) for v in ca + cb) or 1.0
-        for x, y in zip(ca, cb):
-            worst = max(worst, abs(x - y) / max(abs(x), abs(y), 1e-12 * scale))
-    return worst
 
 
 # ---------------------------------------------------------------------------------------

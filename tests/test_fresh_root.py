@@ -17,7 +17,7 @@ import shutil
 import subprocess
 import unittest
 
-from tests.lmptest import ROOT, TARGET
+from tests.lmptest import ROOT, TARGET, square_lattice
 
 CACHE = os.path.join(TARGET, "fresh-root")
 MIRROR = os.environ.get("DMP_DEBIAN_MIRROR", "http://deb.debian.org/debian")
@@ -46,14 +46,7 @@ lmp-dmp -in /root/deck.lmp -log none | grep -c '^Loop time' | sed 's/^/SERIAL /'
 mpirun --allow-run-as-root --oversubscribe -np 2 lmp-dmp -in /root/deck.lmp -log none | grep -c '^Loop time' | sed 's/^/NP2 /'
 """
 
-DECK = """dimension 2
-atom_style sph
-lattice sq 1.0
-region box block 0 8 0 8 -0.5 0.5
-create_box 1 box
-create_atoms 1 box
-mass 1 1.0
-set group all sph/rho 1.0
+DECK = square_lattice(8) + """\
 pair_style sph/taitwater
 pair_coeff * * 1.0 10.0 0.1 1.5
 fix 1 all sph

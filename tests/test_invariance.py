@@ -189,18 +189,6 @@ def deck(case, geometry, grid, owners=False):
         dt=0.01, owners=OWNERS.format(steps=STEPS) if owners else "", steps=STEPS)
 
 
-def thermo_diff(a, b):
-    """Worst relative difference of two thermo tables entry by entry (floor: 1e-12 of the
-    column's largest magnitude, for entries that pass through zero)."""
-    worst = 0.0
-    for col in range(len(a[0])):
-        ca, cb = [row[col] for row in a], [row[col] for row in b]
-        scale = max(abs(v) for v in ca + cb) or 1.0
-        for x, y in zip(ca, cb):
-            worst = max(worst, abs(x - y) / max(abs(x), abs(y), 1e-12 * scale))
-    return worst
-
-
 def owners(path):
     """{atom id: rank} of each snapshot of an owners.dump."""
     return [dict(zip((int(i) for i in s["id"]), (int(p) for p in s["c_own"]))) for s in lmptest.read_dump(path)]
@@ -228,7 +216,7 @@ class ParallelInvariance(unittest.TestCase):
             ref = runs[0].thermo()
             worst = 0.0
             for (np, grid), r in zip(jobs[1:], runs[1:]):
-                d = thermo_diff(ref, r.thermo())
+                d = lmptest.thermo_diff(ref, r.thermo())
                 worst = max(worst, d)
                 with self.subTest(geometry=geometry, np=np, grid=grid):
                     self.assertLess(d, TOL, "%s %s: %d ranks (processors %s) differ from 1 rank by %.3g"

@@ -135,7 +135,7 @@ class RestartContinuation(unittest.TestCase):
             self.assertEqual(r.errors(), [])
             got = r.thermo()
             self.assertEqual([row[0] for row in got], [row[0] for row in ref])
-            d = inv.thermo_diff(ref, got)
+            d = lmptest.thermo_diff(ref, got)
             MEASURED[(case, source, np)] = d
             with self.subTest(source=source, np=np):
                 if source == "data" and DATA_ROUND_TRIPS:

@@ -51,19 +51,7 @@ set             group all sph/e v_e0
 pair_style      sph/heatconduction
 pair_coeff      * * 0.5 1.5"""
 
-KV = """
-units           {units}
-atom_style      bond
-boundary        p p p
-region          box block 0 10 -5 5 -5 5
-create_box      1 box bond/types 1 extra/bond/per/atom 1
-create_atoms    1 single 0.6 0 0 units box
-create_atoms    1 single 9.4 0 0 units box
-mass            1 1.0
-bond_style      kv
-bond_coeff      1 {k!r} 1.0 {b!r}
-create_bonds    single/bond 1 1 2
-comm_modify     vel yes
+KV = lmptest.kv_pair("{k!r}", "{b!r}", units="{units}") + """
 fix             1 all nve
 timestep        5e-4
 compute         bl all bond/local dist engpot

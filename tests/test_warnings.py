@@ -177,17 +177,7 @@ run             2
                    "pair_style sph/heatconduction: timestep 0.5 exceeds the heat diffusion limit dt < 0.1 h^2/D = 0.45 "
                    "(type 1: h = 1.5, D = pair_coeff D = 0.5) by a factor 1.11111", "heat")
 
-    KV = """
-atom_style      bond
-region          box block 0 10 -5 5 -5 5
-create_box      1 box bond/types 1 extra/bond/per/atom 1
-create_atoms    1 single 0.6 0 0 units box
-create_atoms    1 single 9.4 0 0 units box
-mass            1 1.0
-bond_style      kv
-bond_coeff      1 100.0 1.0 {b}
-create_bonds    single/bond 1 1 2
-comm_modify     vel yes
+    KV = lmptest.kv_pair("100.0", "{b}") + """
 fix             1 all nve
 timestep        {dt}
 run             2

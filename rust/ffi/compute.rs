@@ -48,6 +48,30 @@ pub unsafe extern "C" fn dmp_compute_sph_atom(
     }
 }
 
+/// The `n` owned atoms a per-atom compute of a pair style's coefficients reads: their group
+/// selection, types and per-type masses (`ntypes` + 1 entries), and the per-atom arrays `fields`
+/// (`n` entries each), an error when the atom style lacks one of them.
+///
+/// # Safety
+/// The pointers as for the entries that call it: null, or pointing to as many elements as said.
+unsafe fn owned_atoms<'a, const K: usize>(
+    n: usize,
+    mask: *const c_int,
+    groupbit: c_int,
+    type_: *const c_int,
+    mass: *const f64,
+    ntypes: c_int,
+    fields: [*const f64; K],
+) -> Result<(AtomSelection<'a>, [&'a [f64]; K]), UserError> {
+    let fields = fields.map(|f| unsafe { slice(f, n) });
+    if n > 0 && fields.iter().any(|f| f.is_empty()) {
+        return Err(UserError("lammps-dmp: the atom style lacks the SPH per-atom arrays".into()));
+    }
+    let atoms =
+        unsafe { AtomSelection { mask: slice(mask, n), groupbit, typ: slice(type_, n), mass: slice(mass, count(ntypes) + 1) } };
+    Ok((atoms, fields))
+}
+
 /// `compute sph/nasg/atom`: pressure and NASG temperature of the `nlocal` owned atoms, written
 /// to `out` (nlocal × 2, row-major), with the coefficients of the pair style `p`, one whose
 /// equation of state defines a temperature ([`dmp_pair_serves`]); 0 outside the group
@@ -73,12 +97,7 @@ pub unsafe extern "C" fn dmp_compute_nasg_atom(
         guard(err, || {
             let pair = object(p)?;
             let n = count(nlocal);
-            let (rho, esph) = (slice(rho, n), slice(esph, n));
-            if n > 0 && (rho.is_empty() || esph.is_empty()) {
-                return Err(UserError("lammps-dmp: the atom style lacks the SPH per-atom arrays".into()));
-            }
-            let atoms =
-                AtomSelection { mask: slice(mask, n), groupbit, typ: slice(type_, n), mass: slice(mass, count(ntypes) + 1) };
+            let (atoms, [rho, esph]) = owned_atoms(n, mask, groupbit, type_, mass, ntypes, [rho, esph])?;
             let state = pair.nasg_state().ok_or_else(|| pair.lacks("an equation of state with a temperature"))?;
             state.pressure_temperature(&atoms, rho, esph, slice_mut(out as *mut [f64; 2], n))
         })
@@ -109,12 +128,7 @@ pub unsafe extern "C" fn dmp_compute_heatgasliquid_t_atom(
         guard(err, || {
             let pair = object(p)?;
             let n = count(nlocal);
-            let esph = slice(esph, n);
-            if n > 0 && esph.is_empty() {
-                return Err(UserError("lammps-dmp: the atom style lacks the SPH per-atom arrays".into()));
-            }
-            let atoms =
-                AtomSelection { mask: slice(mask, n), groupbit, typ: slice(type_, n), mass: slice(mass, count(ntypes) + 1) };
+            let (atoms, [esph]) = owned_atoms(n, mask, groupbit, type_, mass, ntypes, [esph])?;
             let law = pair.temperature_law().ok_or_else(|| pair.lacks("temperature laws"))?;
             law.atom_temperatures(&atoms, esph, slice_mut(out, n))
         })

@@ -13,6 +13,11 @@
 #include <stdlib.h>
 
 /**
+ * The number of limits the fix reports, each a double of [`dmp_dt_reset_local`]'s `out`.
+ */
+#define DMP_DT_RESET_NLIMITS 6
+
+/**
  * What `compute sph/rho/atom`, `sph/e/atom` and `sph/t/atom` report; crosses the C ABI
  * (`dmp_compute_sph_atom`) as the C enum `DmpAtomQuantity`.
  */
@@ -103,6 +108,12 @@ typedef enum DmpPairKind {
 typedef struct DmpBondKV DmpBondKV;
 
 /**
+ * A `fix sph/dt/reset` instance, owned by its C++ `Fix`; its arguments once
+ * [`dmp_dt_reset_settings`] has read them.
+ */
+typedef struct DmpDtReset DmpDtReset;
+
+/**
  * An SPH pair style instance, owned by its C++ `Pair`, with its "pair_style <name>" label.
  */
 typedef struct DmpPair DmpPair;
@@ -156,6 +167,30 @@ typedef struct DmpBondTally {
 } DmpBondTally;
 
 /**
+ * Per-atom arrays of local + ghost atoms (`nall` = nlocal + nghost entries; vectors of 3
+ * are LAMMPS' contiguous `x[0]` blocks). Pointers a style does not read may be null.
+ */
+typedef struct DmpAtoms {
+  int nlocal;
+  int nall;
+  const double *x;
+  const double *vest;
+  double *f;
+  double *rho;
+  double *drho;
+  const double *esph;
+  double *desph;
+  const double *cv;
+  const int *type_;
+  const int *tag;
+  /**
+   * per-type masses, ntypes + 1 entries
+   */
+  const double *mass;
+  int ntypes;
+} DmpAtoms;
+
+/**
  * Per-atom arrays of the owned atoms for the integrators. `rmass` null: per-type masses.
  */
 typedef struct DmpIntegrate {
@@ -191,30 +226,6 @@ typedef struct DmpIntegrate {
    */
   double max_move;
 } DmpIntegrate;
-
-/**
- * Per-atom arrays of local + ghost atoms (`nall` = nlocal + nghost entries; vectors of 3
- * are LAMMPS' contiguous `x[0]` blocks). Pointers a style does not read may be null.
- */
-typedef struct DmpAtoms {
-  int nlocal;
-  int nall;
-  const double *x;
-  const double *vest;
-  double *f;
-  double *rho;
-  double *drho;
-  const double *esph;
-  double *desph;
-  const double *cv;
-  const int *type_;
-  const int *tag;
-  /**
-   * per-type masses, ntypes + 1 entries
-   */
-  const double *mass;
-  int ntypes;
-} DmpAtoms;
 
 /**
  * A LAMMPS neighbour list (`inum`, `ilist`, `numneigh`, `firstneigh`).
@@ -372,6 +383,43 @@ bool dmp_compute_nasg_atom(struct DmpPair *p, int nlocal, const int *mask, int g
  * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
  */
 bool dmp_compute_heatgasliquid_t_atom(struct DmpPair *p, int nlocal, const int *mask, int groupbit, const int *type_, const double *esph, const double *mass, int ntypes, double *out, struct DmpError *err);
+
+struct DmpDtReset *dmp_dt_reset_new(void);
+
+/**
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+ */
+void dmp_dt_reset_free(struct DmpDtReset *p);
+
+/**
+ * The fix's arguments after its style name (`N cfl keyword value ...`); `nevery` gets N.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+ */
+bool dmp_dt_reset_settings(struct DmpDtReset *p, int narg, const char *const *arg, int64_t *nevery, struct DmpError *err);
+
+/**
+ * This rank's tightest limits (`DMP_DT_RESET_NLIMITS` doubles into `out`, +∞ for none) over
+ * its owned atoms in `groupbit`, from the `npairs` lammps-dmp pair styles in use (`pairs`;
+ * null entries are skipped): `atoms` as for a pair compute (its `f` is read, not written),
+ * `v` and `mask` of the `nlocal` owned atoms.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+ */
+bool dmp_dt_reset_local(struct DmpPair *const *pairs, int npairs, const struct DmpAtoms *atoms, const double *v, const int *mask, int groupbit, int dimension, double *out, struct DmpError *err);
+
+/**
+ * The new step from the limits reduced over all ranks (`limits`, `DMP_DT_RESET_NLIMITS`
+ * doubles): into `dt`, and into `governed` what set it (0 kept, 1–6 a limit in the order of
+ * `out`, 7 the `min` bound, 8 the `max` bound). `current`: the step in use.
+ *
+ * # Safety
+ * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+ */
+bool dmp_dt_reset_step(struct DmpDtReset *p, const double *limits, double current, double *dt, int *governed, struct DmpError *err);
 
 /**
  * One stage (a `DmpFixStage`) of `fix sph` or `fix sph/stationary` over the atoms of `a`.

@@ -19,6 +19,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "neighbor.h"
+#include "output.h"
 #include "pair.h"
 
 #include <string>
@@ -118,6 +119,17 @@ inline void minimum_image(LAMMPS_NS::Domain *domain, const char *file, int line,
   (void) file;
   (void) line;
   domain->minimum_image(delta);
+#endif
+}
+
+// ---- Output::reset_dt: a new time step reaches the outputs scheduled by simulation time (dump
+// and restart every/time); 4 Feb 2025 and later have it, 29 Sep 2021 has no time-based output
+inline void output_reset_dt(LAMMPS_NS::Output *output)
+{
+#if DMP_LAMMPS_VERSION >= 20250204
+  output->reset_dt();
+#else
+  (void) output;
 #endif
 }
 

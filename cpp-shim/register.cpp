@@ -14,6 +14,7 @@
 #include "compute_sph_viscosity_atom.h"
 #include "dmp_shim.h"
 #include "fix_sph.h"
+#include "fix_sph_dt_reset.h"
 #include "fix_sph_fullstationary.h"
 #include "pair_sph.h"
 #include "pair_sph_rhosum.h"
@@ -73,6 +74,7 @@ const Entry<Modify::FixCreator> fixes[] = {
     {"sph", "meso", &create_fix_sph},
     {"sph/stationary", "meso/stationary", &create_fix_sph_stationary},
     {"sph/fullstationary", "meso/fullstationary", &create_fix_sph_fullstationary},
+    {"sph/dt/reset", nullptr, &create_fix_sph_dt_reset},
 };
 
 const Entry<Modify::ComputeCreator> computes[] = {

@@ -38,13 +38,14 @@
 //! The files: [`boundary`] (the panic boundary, checked pointers, slices and enums), [`handles`]
 //! (the opaque handles, written once), [`views`] (LAMMPS' per-atom arrays and neighbour lists as
 //! the core's views), then the entries by family: [`pair`] (every SPH pair style, one handle
-//! type), [`compute`], [`viscosity`], [`bond`], [`fix`] (with the texts of its errors), [`comm`] (packing
+//! type), [`compute`], [`viscosity`], [`bond`], [`fix`] (with the texts of its errors), [`dt_reset`] (`fix sph/dt/reset`), [`comm`] (packing
 //! for LAMMPS' communication) and [`shim`] (the entries that only forward into the C++ shim).
 
 mod bond;
 mod boundary;
 mod comm;
 mod compute;
+mod dt_reset;
 mod fix;
 mod handles;
 mod pair;
@@ -56,6 +57,7 @@ pub use bond::*;
 pub use boundary::DmpError;
 pub use comm::*;
 pub use compute::*;
+pub use dt_reset::*;
 pub use fix::*;
 pub use pair::*;
 pub use shim::*;

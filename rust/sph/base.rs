@@ -5,6 +5,7 @@
 //! request become the types the loops are compiled for ([`with_kernel`]). The registry of styles
 //! is [`super::pair`].
 
+use super::dt_reset::{Limits, Motion};
 use super::kernel::{Dim, Kernel, KernelKind, Lucy, Wendland, D2, D3};
 use super::loops::TypePairs;
 use super::tally::{NoTally, Tally, VirialTally};
@@ -95,6 +96,10 @@ pub trait PairStyle {
             (a, b) => a.or(b),
         }
     }
+
+    /// `fix sph/dt/reset`: tighten `out` with the style's limits at the owned atoms of the fix's
+    /// group (`m`), each at the atom's own state; a style without one (`sph/rhosum`) adds none.
+    fn atom_limits(&self, _p: &Particles, _m: &Motion, _out: &mut Limits) {}
 
     fn uses_atom_viscosity(&self) -> bool {
         false
@@ -599,6 +604,13 @@ impl TypeTable {
             }
         }
         Ok(())
+    }
+
+    /// The pairs of type `t` with every type it interacts with (after `init`, which mirrors the
+    /// tables): their index in the tables and their support h.
+    pub fn pairs_of(&self, t: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let n1 = if t >= 1 && t <= self.n { self.n + 1 } else { 1 };
+        (1..n1).map(move |j| self.idx(t, j)).filter(|&k| self.set[k] && self.cut[k] > 0.0).map(|k| (k, self.cut[k]))
     }
 
     /// The set type pairs (i ≤ j) with their index in the tables.

@@ -46,8 +46,17 @@ pub trait EquationOfState {
     /// viscosity coefficient and, if the style has them, the per-type coefficients.
     fn parse(a: &Args) -> Result<(f64, Option<Self::Coeffs>)>;
 
-    /// (P/ρ², c) of a particle of coefficients `c`.
+    /// (P/ρ², c) of a particle of coefficients `c`: c is the sound speed the style's viscous
+    /// term uses (the reference c₀ of `sph/taitwater` and `sph/nasgliquid`).
     fn state(c: &Self::Coeffs, a: AtomState) -> [f64; 2];
+
+    /// The local sound speed of a particle, √(∂P/∂ρ) at constant entropy at its own state, for
+    /// `fix sph/dt/reset`'s acoustic limit (NaN where the state has none); by default the c of
+    /// [`Self::state`], for a style whose c is already local.
+    #[inline(always)]
+    fn sound_speed(c: &Self::Coeffs, a: AtomState) -> f64 {
+        Self::state(c, a)[1]
+    }
 
     /// Whether a particle with ρ > 0 is inside the domain of the equation of state (beyond a
     /// finite state): a cheap test, evaluated for every owned particle.

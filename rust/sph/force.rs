@@ -8,6 +8,7 @@ use super::base::{
     with_kernel, AtomPressureTemperature, AtomSelection, Base, Example, KernelLoop, Needs, PairStyle, RatesStyle, Scene,
     VirialRequest,
 };
+use super::dt_reset::{self, Limits, Motion, StepLimit};
 use super::eos::{AtomState, EquationOfState};
 use super::loops::{self, AllPairsAtomViscosity, Inviscid, SomePairsAtomViscosity, TypePairViscosity, TypePairs, Viscous};
 use super::tally::{Tally, VirialTally};
@@ -126,6 +127,39 @@ impl<E: EquationOfState, M: ViscousTerm> PairStyle for ForceStyle<E, M> {
                 (LimitKind::Viscous, sp.transport * sp.c * sp.h / 8.0, "alpha c h/8")
             })
         })
+    }
+
+    /// The acoustic limit with the atom's local sound speed and speed, the force limit, and the
+    /// viscous limit with the atom's ν (its law's μ/ρ, Morris' μ/ρ, or α c h/8 for Monaghan's α
+    /// with the c of its viscous term), for each type pair of the atom's type.
+    fn atom_limits(&self, p: &Particles, m: &Motion, out: &mut Limits) {
+        let t = &self.base.table;
+        for k in m.atoms() {
+            let (ty, rho) = (p.typ[k], p.rho[k]);
+            if !(t.is_active(ty) && rho > 0.0) {
+                continue;
+            }
+            let ty = ty as usize;
+            let a = self.atom(p, k, ty);
+            let c = E::sound_speed(&self.coeffs[ty], a);
+            let c_viscous = E::state(&self.coeffs[ty], a)[1];
+            let (speed, accel) = (m.speed(k), m.force(k) / a.mass);
+            let nu_law = self
+                .laws
+                .get(ty)
+                .and_then(|l| l.as_ref())
+                .and_then(|law| atom_viscosity(law, a.esph, a.cv).ok().map(|mu| mu / rho));
+            for (kk, h) in t.pairs_of(ty) {
+                out.tighten(StepLimit::Acoustic, dt_reset::acoustic(h, c, speed));
+                out.tighten(StepLimit::Force, dt_reset::force(h, accel));
+                let nu = match nu_law {
+                    Some(nu) if self.law_pair.get(kk).copied().unwrap_or(false) => nu,
+                    _ if M::MORRIS => t.transport[kk] / rho,
+                    _ => t.transport[kk] * c_viscous * h / 8.0,
+                };
+                out.tighten(StepLimit::Viscous, dt_reset::viscous(h, nu));
+            }
+        }
     }
 
     fn uses_atom_viscosity(&self) -> bool {

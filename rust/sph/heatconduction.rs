@@ -4,6 +4,7 @@
 //! `pair_coeff I J D h`, both per type pair.
 
 use super::base::{with_kernel, Base, Example, KernelLoop, Needs, PairStyle, RatesStyle, Scene, VirialRequest};
+use super::dt_reset::{self, Limits, Motion, StepLimit};
 use super::kernel::{Dim, Kernel};
 use super::loops::{self, TypePairs};
 use super::tally::Tally;
@@ -48,6 +49,18 @@ impl PairStyle for HeatConduction {
     /// The heat-diffusion limit C h²/D (C = 0.1 in 2D, 0.09 in 3D).
     fn dt_limits(&self, stats: &[[f64; 3]], three_d: bool) -> Vec<Limit> {
         self.base.limits(stats, three_d, false, |sp| Some((LimitKind::HeatDiffusion, sp.transport, "pair_coeff D")))
+    }
+
+    /// The heat-diffusion limit C h²/D of each type pair of a group atom's type.
+    fn atom_limits(&self, p: &Particles, m: &Motion, out: &mut Limits) {
+        let t = &self.base.table;
+        for k in m.atoms() {
+            if t.is_active(p.typ[k]) {
+                for (kk, h) in t.pairs_of(p.typ[k] as usize) {
+                    out.tighten(StepLimit::HeatDiffusion, dt_reset::diffusion(h, t.transport[kk], m.three_d));
+                }
+            }
+        }
     }
 }
 

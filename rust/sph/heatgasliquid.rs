@@ -13,6 +13,7 @@
 //! The style changes only desph; the sum of E is conserved to round-off.
 
 use super::base::{with_kernel, AtomTemperatures, Base, Example, KernelLoop, Needs, PairStyle, RatesStyle, Scene, VirialRequest};
+use super::dt_reset::{Limits, Motion, StepLimit};
 use super::kernel::{Dim, Kernel, KernelKind};
 use super::loops::{self, TypePairs};
 use super::tally::Tally;
@@ -329,6 +330,26 @@ impl PairStyle for HeatGasLiquid {
         let Some(e) = self.dt_estimate(&stats_sides(stats), three_d) else { return Vec::new() };
         let formula = format!("{} rho c h^2/kappa", dt_estimate_factor(three_d));
         vec![Limit { kind: LimitKind::HeatDiffusion, formula, dt: e.dt, at: self.side(&e) }]
+    }
+
+    /// [`Self::dt_estimate`]'s C ρ c h²/(K_ij/2) at each group atom's own density, for each type
+    /// pair of its type.
+    fn atom_limits(&self, p: &Particles, m: &Motion, out: &mut Limits) {
+        let (Some(s), t) = (self.settings.as_ref(), &self.base.table) else { return };
+        let cd = dt_estimate_factor(m.three_d);
+        for k in m.atoms() {
+            let (ty, rho) = (p.typ[k], p.rho[k]);
+            if !(t.is_active(ty) && rho > 0.0) {
+                continue;
+            }
+            let a = ty as usize;
+            let Some(c) = p.mass.get(a).and_then(|&mass| self.specific_heat(s, a, mass)) else { continue };
+            for (kk, h) in t.pairs_of(a) {
+                let b = kk % (t.n + 1);
+                let k_half = 0.5 * s.mean.conductance(self.kappa[a], self.kappa[b]);
+                out.tighten(StepLimit::HeatDiffusion, cd * rho * c * h * h / k_half);
+            }
+        }
     }
 
     /// The warning to print at setup when `dt` exceeds [`Self::dt_estimate`] (at every setup

@@ -39,6 +39,13 @@ impl EquationOfState for IdealGasEos {
         let (f, c) = ideal_gas_state(a.rho, a.esph, a.mass);
         [f, c]
     }
+
+    /// The adiabatic sound speed √(γ P/ρ) = √(γ (γ − 1) e): the energy equation makes the gas
+    /// adiabatic, so sound travels faster than the √((γ − 1) e) of [`ideal_gas_state`].
+    #[inline(always)]
+    fn sound_speed(_c: &(), a: AtomState) -> f64 {
+        ((1.0 + IDEAL_GAS_GAMMA_MINUS_1) * IDEAL_GAS_GAMMA_MINUS_1 * a.esph / a.mass).sqrt()
+    }
 }
 
 #[cfg(test)]
@@ -52,5 +59,8 @@ mod tests {
         // e = 2, P = 0.4 * 2 * 2 = 1.6, P/ρ² = 0.4
         assert_relative_eq!(f, 0.4, max_relative = 1e-15);
         assert_relative_eq!(c, 0.8f64.sqrt(), max_relative = 1e-15);
+        // adiabatic: γ P/ρ = 1.4 * 1.6/2 = 1.12
+        let a = AtomState { rho: 2.0, esph: 3.0, cv: f64::NAN, mass: 1.5 };
+        assert_relative_eq!(IdealGasEos::sound_speed(&(), a), 1.12f64.sqrt(), max_relative = 1e-15);
     }
 }

@@ -7,11 +7,12 @@
 //!   [`base`] (the style interface, coefficient tables, checks, the kernel/dimension/tally
 //!   dispatch; it names no style), [`kernel`] (smoothing
 //!   kernels), [`loops`] (the pair loops), [`tally`] (virial bookkeeping), [`timestep`]
-//!   (time-step limits), [`viscosity`] (the per-atom viscosity laws of the `viscosity` command).
+//!   (time-step limits), [`dt_reset`] (the adaptive step of `fix sph/dt/reset`), [`viscosity`] (the per-atom viscosity laws of the `viscosity` command).
 
 pub mod base;
 #[cfg(test)]
 mod cloud;
+pub mod dt_reset;
 pub mod eos;
 pub mod force;
 pub mod heatconduction;

@@ -105,6 +105,12 @@ impl EquationOfState for NasgEos {
         [nasg_pressure(a.rho, a.esph / a.mass, &c.n) / (a.rho * a.rho), c.c0]
     }
 
+    /// The NASG sound speed at the particle's state (not c₀).
+    #[inline(always)]
+    fn sound_speed(c: &NasgCoeffs, a: AtomState) -> f64 {
+        nasg_sound_speed(a.rho, a.esph / a.mass, &c.n)
+    }
+
     /// ρ < 1/b and T ≥ 0 (equivalently P ≥ −P∞, where c² ≥ 0; every e < q is outside).
     #[inline(always)]
     fn in_domain(c: &NasgCoeffs, a: AtomState) -> bool {

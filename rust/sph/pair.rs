@@ -211,6 +211,12 @@ impl SphPair {
         each_style!(&mut self.0, s => s.dt_check(stats, dt, three_d))
     }
 
+    /// `fix sph/dt/reset`: tighten `out` with the style's limits at the group's owned atoms
+    /// ([`PairStyle::atom_limits`]).
+    pub fn atom_limits(&self, p: &Particles, m: &super::dt_reset::Motion, out: &mut super::dt_reset::Limits) {
+        each_style!(&self.0, s => s.atom_limits(p, m, out))
+    }
+
     /// What the style needs of LAMMPS (its declaration [`PairStyle::NEEDS`]).
     pub fn needs(&self) -> Needs {
         fn of<S: PairStyle>(_: &S) -> Needs {

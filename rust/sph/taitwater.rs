@@ -31,6 +31,13 @@ pub fn tait_p_over_rho2(rho: f64, rho0: f64, b: f64) -> f64 {
     b * (s3 * s3 * s - 1.0) / (rho * rho)
 }
 
+/// Tait's local sound speed c = √(dP/dρ) = c₀ (ρ/ρ₀)³ (7B/ρ₀ = c₀²).
+#[inline(always)]
+pub fn tait_sound_speed(rho: f64, rho0: f64, c0: f64) -> f64 {
+    let s = rho / rho0;
+    c0 * s * s * s
+}
+
 /// Tait's stiffness B = c₀² ρ₀ / 7 from the reference density and sound speed.
 pub fn tait_b(rho0: f64, c0: f64) -> f64 {
     c0 * c0 * rho0 / 7.0
@@ -59,6 +66,11 @@ impl EquationOfState for TaitEos {
     fn state(c: &TaitCoeffs, a: AtomState) -> [f64; 2] {
         [tait_p_over_rho2(a.rho, c.rho0, c.b), c.c0]
     }
+
+    #[inline(always)]
+    fn sound_speed(c: &TaitCoeffs, a: AtomState) -> f64 {
+        tait_sound_speed(a.rho, c.rho0, c.c0)
+    }
 }
 
 #[cfg(test)]
@@ -81,6 +93,19 @@ mod tests {
             - tait_p_over_rho2(1000.0 - eps, 1000.0, b) * (1000.0f64 - eps).powi(2))
             / (2.0 * eps);
         assert_relative_eq!(dp, 100.0, max_relative = 1e-7);
+    }
+
+    #[test]
+    fn tait_local_sound_speed_is_the_slope_of_the_pressure() {
+        let (rho0, c0) = (1000.0, 10.0);
+        let b = tait_b(rho0, c0);
+        assert_eq!(tait_sound_speed(rho0, rho0, c0), c0);
+        // 10 % compressed: c0 1.1^3 = 13.31, and the central difference of P agrees
+        assert_relative_eq!(tait_sound_speed(1100.0, rho0, c0), 13.31, max_relative = 1e-14);
+        let p = |r: f64| tait_p_over_rho2(r, rho0, b) * r * r;
+        let eps = 1e-3;
+        let c2 = (p(1100.0 + eps) - p(1100.0 - eps)) / (2.0 * eps);
+        assert_relative_eq!(c2.sqrt(), 13.31, max_relative = 1e-8);
     }
 
     #[test]

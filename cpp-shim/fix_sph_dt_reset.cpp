@@ -1,0 +1,133 @@
+// lammps-dmp: plumbing of fix sph/dt/reset. Every N steps (and at the setup of a run that
+// starts on such a step) each rank evaluates the limits of its owned atoms in one call into the
+// core, the ranks take the minimum, the core turns it into the new step, and the step is handed
+// to LAMMPS the way any time-step change is: the elapsed time is booked at the old step first
+// (Update::update_time), then update->dt, and every class that caches it is told (reset_dt of
+// the integrator under rRESPA, the pair style, every fix, the time-based outputs).
+#include "fix_sph_dt_reset.h"
+
+#include "dmp_shim.h"
+#include "lammps_compat.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "group.h"
+#include "integrate.h"
+#include "modify.h"
+#include "output.h"
+#include "pair.h"
+#include "update.h"
+#include "utils.h"
+
+#include <climits>
+#include <cmath>
+#include <mpi.h>
+#include <vector>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using namespace dmp;
+
+FixSPHDtReset::FixSPHDtReset(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), core(dmp_dt_reset_new()), name(style_label("fix", arg)), respa(false), warned_none(false),
+    last_set(-1), governed(0)
+{
+  if (!core) error->all(FLERR, name + ": lammps-dmp internal error: cannot create the fix");
+  int64_t n = 0;
+  DmpError err;
+  check_outcome(lmp, dmp_dt_reset_settings(core, narg - 3, arg + 3, &n, &err), err);
+  if (n > INT_MAX) error->all(FLERR, name + ": fix argument 1 (N) must be at most " + std::to_string(INT_MAX));
+  nevery = (int) n;
+  for (double &l : limits) l = INFINITY;
+  scalar_flag = 1;    // the current step
+  vector_flag = 1;    // the step, what set it, the limits
+  size_vector = 2 + DMP_DT_RESET_NLIMITS;
+  global_freq = 1;    // the step in use and the limits of its last evaluation, at any step
+  extscalar = 0;
+  extvector = 0;
+  time_depend = 1;    // the pair and bond styles' fixed-step checks stay silent
+}
+
+FixSPHDtReset::~FixSPHDtReset()
+{
+  dmp_dt_reset_free(core);
+}
+
+int FixSPHDtReset::setmask()
+{
+  return END_OF_STEP;
+}
+
+void FixSPHDtReset::init()
+{
+  respa = utils::strmatch(update->integrate_style, "^respa");
+}
+
+// a run that starts on a multiple of N sets its step from the state it starts in; one that
+// starts between (a restart written there) keeps the step it was given until the next multiple,
+// as the uninterrupted run would have
+void FixSPHDtReset::setup(int)
+{
+  if (update->ntimestep % nevery == 0 && update->ntimestep != last_set) set_step();
+}
+
+void FixSPHDtReset::end_of_step()
+{
+  set_step();
+}
+
+void FixSPHDtReset::set_step()
+{
+  std::vector<DmpPair *> pairs;
+  for (const PairInUse &s : pair_styles_in_use(lmp)) {
+    int dim = 0;
+    if (auto *p = static_cast<DmpPair *>(s.pair->extract("dmp_pair", dim))) pairs.push_back(p);
+  }
+  DmpAtoms a = atoms_view(atom);
+  double local[DMP_DT_RESET_NLIMITS];
+  DmpError err;
+  bool ok = dmp_dt_reset_local(pairs.data(), (int) pairs.size(), &a, first(atom->v), atom->mask, groupbit,
+                               domain->dimension, local, &err);
+  check_outcome(lmp, ok, err, false);
+  MPI_Allreduce(local, limits, DMP_DT_RESET_NLIMITS, MPI_DOUBLE, MPI_MIN, world);
+  double dt = update->dt;
+  check_outcome(lmp, dmp_dt_reset_step(core, limits, update->dt, &dt, &governed, &err), err);
+  last_set = update->ntimestep;
+  if (governed == 0 && !warned_none) {
+    warned_none = true;
+    if (comm->me == 0)
+      error->warning(FLERR, name + ": no limit applies to the atoms of group " + group->names[igroup] +
+                                " (no lammps-dmp pair style acts on them): the time step stays " +
+                                std::to_string(dt));
+  }
+  if (dt == update->dt) return;
+  update->update_time();
+  update->dt = dt;
+  update->dt_default = 0;
+  if (respa) update->integrate->reset_dt();
+  if (force->pair) force->pair->reset_dt();
+  for (int k = 0; k < modify->nfix; k++) modify->fix[k]->reset_dt();
+  compat::output_reset_dt(output);
+}
+
+double FixSPHDtReset::compute_scalar()
+{
+  return update->dt;
+}
+
+// [1] the step, [2] what set it, [3..8] the acoustic, force, viscous, heat-diffusion, spring and
+// dashpot limits (before cfl; inf where none applies)
+double FixSPHDtReset::compute_vector(int n)
+{
+  if (n == 0) return update->dt;
+  if (n == 1) return governed;
+  return limits[n - 2];
+}
+
+Fix *dmp::create_fix_sph_dt_reset(LAMMPS *lmp, int narg, char **arg)
+{
+  return new FixSPHDtReset(lmp, narg, arg);
+}

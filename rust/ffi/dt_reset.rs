@@ -1,0 +1,119 @@
+//! `fix sph/dt/reset`: its arguments, the limits of each rank's atoms, the new step.
+
+use std::ffi::{c_char, c_int};
+
+use super::boundary::{count, guard, slice, try_mut, try_ref, vec3, words, DmpError};
+use super::handles::{create, handle, object, release};
+use super::pair::DmpPair;
+use super::views::{particles, DmpAtoms};
+use crate::args::UserError;
+use crate::sph::dt_reset::{DtReset, Limits, Motion, NLIMITS};
+
+/// A `fix sph/dt/reset` instance, owned by its C++ `Fix`; its arguments once
+/// [`dmp_dt_reset_settings`] has read them.
+pub struct DmpDtReset(Option<DtReset>);
+handle!(DmpDtReset, Option<DtReset>, "fix sph/dt/reset");
+
+/// The number of limits the fix reports, each a double of [`dmp_dt_reset_local`]'s `out`.
+pub const DMP_DT_RESET_NLIMITS: c_int = 6;
+const _: () = assert!(DMP_DT_RESET_NLIMITS as usize == NLIMITS, "the C header's count is the core's");
+
+#[no_mangle]
+pub extern "C" fn dmp_dt_reset_new() -> *mut DmpDtReset {
+    create(|| Ok(DmpDtReset(None)))
+}
+
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_dt_reset_free(p: *mut DmpDtReset) {
+    unsafe { release(p) }
+}
+
+/// The fix's arguments after its style name (`N cfl keyword value ...`); `nevery` gets N.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_dt_reset_settings(
+    p: *mut DmpDtReset,
+    narg: c_int,
+    arg: *const *const c_char,
+    nevery: *mut i64,
+    err: *mut DmpError,
+) -> bool {
+    unsafe {
+        guard(err, || {
+            let r = DtReset::parse(&words(narg, arg)?)?;
+            *try_mut(nevery, "nevery")? = r.nevery;
+            *object(p)? = Some(r);
+            Ok(())
+        })
+    }
+}
+
+/// This rank's tightest limits (`DMP_DT_RESET_NLIMITS` doubles into `out`, +∞ for none) over
+/// its owned atoms in `groupbit`, from the `npairs` lammps-dmp pair styles in use (`pairs`;
+/// null entries are skipped): `atoms` as for a pair compute (its `f` is read, not written),
+/// `v` and `mask` of the `nlocal` owned atoms.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_dt_reset_local(
+    pairs: *const *mut DmpPair,
+    npairs: c_int,
+    atoms: *const DmpAtoms,
+    v: *const f64,
+    mask: *const c_int,
+    groupbit: c_int,
+    dimension: c_int,
+    out: *mut f64,
+    err: *mut DmpError,
+) -> bool {
+    unsafe {
+        guard(err, || {
+            let a = try_ref(atoms, "atoms")?;
+            let n = count(a.nlocal);
+            let m = Motion { v: vec3(v, n), f: vec3(a.f, n), mask: slice(mask, n), groupbit, three_d: dimension == 3 };
+            let parts = particles(a);
+            let mut l = Limits::default();
+            for &pair in slice(pairs, count(npairs)) {
+                if !pair.is_null() {
+                    object(pair)?.atom_limits(&parts, &m, &mut l);
+                }
+            }
+            let out = try_mut(out as *mut [f64; NLIMITS], "limits")?;
+            *out = l.0;
+            Ok(())
+        })
+    }
+}
+
+/// The new step from the limits reduced over all ranks (`limits`, `DMP_DT_RESET_NLIMITS`
+/// doubles): into `dt`, and into `governed` what set it (0 kept, 1–6 a limit in the order of
+/// `out`, 7 the `min` bound, 8 the `max` bound). `current`: the step in use.
+///
+/// # Safety
+/// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
+#[no_mangle]
+pub unsafe extern "C" fn dmp_dt_reset_step(
+    p: *mut DmpDtReset,
+    limits: *const f64,
+    current: f64,
+    dt: *mut f64,
+    governed: *mut c_int,
+    err: *mut DmpError,
+) -> bool {
+    unsafe {
+        guard(err, || {
+            let r = object(p)?.as_ref().ok_or_else(|| {
+                UserError("lammps-dmp internal error: fix sph/dt/reset used before its arguments were read".into())
+            })?;
+            let l = try_ref(limits as *const [f64; NLIMITS], "limits")?;
+            let (new, why) = r.step(&Limits(*l), current);
+            (*try_mut(dt, "dt")?, *try_mut(governed, "governed")?) = (new, why.code());
+            Ok(())
+        })
+    }
+}

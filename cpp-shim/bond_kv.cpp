@@ -15,6 +15,7 @@
 #include "update.h"
 
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <mpi.h>
 #include <cstdlib>
@@ -103,6 +104,12 @@ void BondKV::check_timestep()
   DmpError err, warning;
   int warned = dmp_bond_kv_dt_check(core, atom->nbondtypes, global.data(), update->dt, &warning, &err);
   report_dt_check(lmp, warned, warning, err);
+}
+
+void *BondKV::extract(const char *str, int &dim)
+{
+  dim = 0;
+  return (strcmp(str, "dmp_bond_kv") == 0) ? (void *) core : nullptr;
 }
 
 double BondKV::equilibrium_distance(int btype)

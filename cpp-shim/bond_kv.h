@@ -21,6 +21,8 @@ class BondKV : public LAMMPS_NS::Bond {
   void read_restart(FILE *fp) override;
   void write_data(FILE *fp) override;
   double single(int btype, double rsq, int i, int j, double &fforce) override;
+  // "dmp_bond_kv": the Rust core, for fix sph/dt/reset's bond limits
+  void *extract(const char *str, int &dim) override;
 
  protected:
   DmpBondKV *core;

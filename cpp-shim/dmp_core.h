@@ -191,6 +191,24 @@ typedef struct DmpAtoms {
 } DmpAtoms;
 
 /**
+ * The bonds of the fix's group: the bond style (`bond_style kv`'s core, or `harmonic`'s K per
+ * bond type), and per bond type the smallest mass of a group atom of this rank carrying one
+ * (+∞ for none). Null members: no such bond style.
+ */
+typedef struct DmpDtBonds {
+  struct DmpBondKV *kv;
+  /**
+   * `bond_style harmonic`'s K, nbondtypes + 1 entries
+   */
+  const double *harmonic_k;
+  int nbondtypes;
+  /**
+   * nbondtypes + 1 entries
+   */
+  const double *mass_min;
+} DmpDtBonds;
+
+/**
  * Per-atom arrays of the owned atoms for the integrators. `rmass` null: per-type masses.
  */
 typedef struct DmpIntegrate {
@@ -404,12 +422,12 @@ bool dmp_dt_reset_settings(struct DmpDtReset *p, int narg, const char *const *ar
  * This rank's tightest limits (`DMP_DT_RESET_NLIMITS` doubles into `out`, +∞ for none) over
  * its owned atoms in `groupbit`, from the `npairs` lammps-dmp pair styles in use (`pairs`;
  * null entries are skipped): `atoms` as for a pair compute (its `f` is read, not written),
- * `v` and `mask` of the `nlocal` owned atoms.
+ * `v` and `mask` of the `nlocal` owned atoms; `bonds` null: no bonds.
  *
  * # Safety
  * The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
  */
-bool dmp_dt_reset_local(struct DmpPair *const *pairs, int npairs, const struct DmpAtoms *atoms, const double *v, const int *mask, int groupbit, int dimension, double *out, struct DmpError *err);
+bool dmp_dt_reset_local(struct DmpPair *const *pairs, int npairs, const struct DmpAtoms *atoms, const double *v, const int *mask, int groupbit, int dimension, const struct DmpDtBonds *bonds, double *out, struct DmpError *err);
 
 /**
  * The new step from the limits reduced over all ranks (`limits`, `DMP_DT_RESET_NLIMITS`

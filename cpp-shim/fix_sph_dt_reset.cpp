@@ -10,6 +10,7 @@
 #include "lammps_compat.h"
 
 #include "atom.h"
+#include "bond.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
@@ -17,11 +18,13 @@
 #include "group.h"
 #include "integrate.h"
 #include "modify.h"
+#include "neighbor.h"
 #include "output.h"
 #include "pair.h"
 #include "update.h"
 #include "utils.h"
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <mpi.h>
@@ -86,11 +89,30 @@ void FixSPHDtReset::set_step()
     int dim = 0;
     if (auto *p = static_cast<DmpPair *>(s.pair->extract("dmp_pair", dim))) pairs.push_back(p);
   }
+  // the bond style's limits need, per bond type, the lighter atom of each of this rank's bonds
+  // with an atom in the group (LAMMPS' bond list: owned and ghost atoms, whose masks and types
+  // are communicated): bond_style kv (its core) or harmonic (its K); other bond styles have none
+  DmpDtBonds bonds = {nullptr, nullptr, atom->nbondtypes, nullptr};
+  std::vector<double> mass_min(atom->nbondtypes + 1, INFINITY);
+  if (force->bond) {
+    int dim = 0;
+    bonds.kv = static_cast<DmpBondKV *>(force->bond->extract("dmp_bond_kv", dim));
+    if (!bonds.kv && utils::strmatch(force->bond_style, "^harmonic$"))
+      bonds.harmonic_k = static_cast<double *>(force->bond->extract("kappa", dim));
+    auto mass = [&](int i) { return atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]]; };
+    for (int n = 0; n < neighbor->nbondlist; n++) {
+      const int *b = neighbor->bondlist[n];
+      int i = b[0], j = b[1], t = b[2];
+      if (t <= 0 || t > atom->nbondtypes || !((atom->mask[i] | atom->mask[j]) & groupbit)) continue;
+      mass_min[t] = std::min(mass_min[t], std::min(mass(i), mass(j)));
+    }
+    bonds.mass_min = mass_min.data();
+  }
   DmpAtoms a = atoms_view(atom);
   double local[DMP_DT_RESET_NLIMITS];
   DmpError err;
   bool ok = dmp_dt_reset_local(pairs.data(), (int) pairs.size(), &a, first(atom->v), atom->mask, groupbit,
-                               domain->dimension, local, &err);
+                               domain->dimension, &bonds, local, &err);
   check_outcome(lmp, ok, err, false);
   MPI_Allreduce(local, limits, DMP_DT_RESET_NLIMITS, MPI_DOUBLE, MPI_MIN, world);
   double dt = update->dt;
@@ -100,7 +122,7 @@ void FixSPHDtReset::set_step()
     warned_none = true;
     if (comm->me == 0)
       error->warning(FLERR, name + ": no limit applies to the atoms of group " + group->names[igroup] +
-                                " (no lammps-dmp pair style acts on them): the time step stays " +
+                                " (no lammps-dmp pair style, bond_style kv or harmonic acts on them): the time step stays " +
                                 std::to_string(dt));
   }
   if (dt == update->dt) return;

@@ -136,6 +136,55 @@ class Limits(unittest.TestCase):
         self.assertEqual((r["dt"], r["governed"]), (0.001, 8))
 
 
+# two bonds: type 1 (K = 100) between masses 2 and 0.5, type 2 (K = 4) between masses 2 and 2
+BONDS = """\
+units           lj
+comm_modify     vel yes cutoff 2.0
+atom_style      bond
+dimension       2
+boundary        f f p
+region          box block -4 4 -4 4 -0.5 0.5
+create_box      2 box bond/types 2 extra/bond/per/atom 4 extra/special/per/atom 8
+create_atoms    1 single 0.5 0 0 units box
+create_atoms    2 single -0.5 0 0 units box
+create_atoms    1 single 0.5 2 0 units box
+create_atoms    1 single -0.5 2 0 units box
+mass            1 2.0
+mass            2 0.5
+create_bonds    single/bond 1 1 2
+create_bonds    single/bond 2 3 4
+{bonds}
+pair_style      zero 1.0
+pair_coeff      * *
+fix             i all nve
+fix             dt all sph/dt/reset 10 0.5
+thermo_style    custom step dt f_dt[2] f_dt[7] f_dt[8]
+thermo_modify   format float %.17g
+run             0
+"""
+
+
+class BondLimits(unittest.TestCase):
+    def limits(self, bonds):
+        r = lmptest.run(BONDS.format(bonds=bonds))
+        self.assertEqual(r.rc, 0, r.output[-2000:])
+        for line in reversed(r.stdout.splitlines()):
+            w = line.split()
+            if len(w) == 5 and w[0] == "0":
+                return [float(x) for x in w[1:]]
+        raise AssertionError("no thermo row:\n" + r.stdout[-2000:])
+
+    def test_kv_spring_and_dashpot_of_the_lighter_atom(self):
+        dt, governed, spring, dashpot = self.limits("bond_style kv\nbond_coeff 1 100.0 1.0 5.0\nbond_coeff 2 4.0 1.0 0.0")
+        self.assertEqual(spring, math.sqrt(0.5 / 100.0))
+        self.assertEqual(dashpot, 0.5 / 5.0)
+        self.assertEqual((governed, dt), (5, 0.5 * spring))
+
+    def test_harmonic_spring(self):
+        dt, governed, spring, dashpot = self.limits("bond_style harmonic\nbond_coeff 1 100.0 1.0\nbond_coeff 2 4.0 1.0")
+        self.assertEqual((spring, dashpot, governed), (math.sqrt(0.5 / 100.0), math.inf, 5))
+
+
 # a compressed drop (rho 1.15 rho0, local c = 1.52 c0) in a periodic box of Tait water
 DROP = """\
 units           lj

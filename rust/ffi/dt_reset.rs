@@ -2,12 +2,26 @@
 
 use std::ffi::{c_char, c_int};
 
+use super::bond::DmpBondKV;
 use super::boundary::{count, guard, slice, try_mut, try_ref, vec3, words, DmpError};
 use super::handles::{create, handle, object, release};
 use super::pair::DmpPair;
 use super::views::{particles, DmpAtoms};
 use crate::args::UserError;
-use crate::sph::dt_reset::{DtReset, Limits, Motion, NLIMITS};
+use crate::sph::dt_reset::{self, DtReset, Limits, Motion, NLIMITS};
+
+/// The bonds of the fix's group: the bond style (`bond_style kv`'s core, or `harmonic`'s K per
+/// bond type), and per bond type the smallest mass of a group atom of this rank carrying one
+/// (+∞ for none). Null members: no such bond style.
+#[repr(C)]
+pub struct DmpDtBonds {
+    pub kv: *mut DmpBondKV,
+    /// `bond_style harmonic`'s K, nbondtypes + 1 entries
+    pub harmonic_k: *const f64,
+    pub nbondtypes: c_int,
+    /// nbondtypes + 1 entries
+    pub mass_min: *const f64,
+}
 
 /// A `fix sph/dt/reset` instance, owned by its C++ `Fix`; its arguments once
 /// [`dmp_dt_reset_settings`] has read them.
@@ -55,7 +69,7 @@ pub unsafe extern "C" fn dmp_dt_reset_settings(
 /// This rank's tightest limits (`DMP_DT_RESET_NLIMITS` doubles into `out`, +∞ for none) over
 /// its owned atoms in `groupbit`, from the `npairs` lammps-dmp pair styles in use (`pairs`;
 /// null entries are skipped): `atoms` as for a pair compute (its `f` is read, not written),
-/// `v` and `mask` of the `nlocal` owned atoms.
+/// `v` and `mask` of the `nlocal` owned atoms; `bonds` null: no bonds.
 ///
 /// # Safety
 /// The contract of every entry, in the documentation at the top of rust/ffi/mod.rs.
@@ -68,6 +82,7 @@ pub unsafe extern "C" fn dmp_dt_reset_local(
     mask: *const c_int,
     groupbit: c_int,
     dimension: c_int,
+    bonds: *const DmpDtBonds,
     out: *mut f64,
     err: *mut DmpError,
 ) -> bool {
@@ -81,6 +96,17 @@ pub unsafe extern "C" fn dmp_dt_reset_local(
             for &pair in slice(pairs, count(npairs)) {
                 if !pair.is_null() {
                     object(pair)?.atom_limits(&parts, &m, &mut l);
+                }
+            }
+            if let Some(b) = bonds.as_ref() {
+                let n1 = count(b.nbondtypes) + 1;
+                let mass_min = slice(b.mass_min, n1);
+                if !b.kv.is_null() {
+                    let kv = object(b.kv)?;
+                    dt_reset::bond_limits(|t| kv.coefficients(t).map(|c| (c.k, c.b)), mass_min, &mut l);
+                } else if !b.harmonic_k.is_null() {
+                    let k = slice(b.harmonic_k, n1);
+                    dt_reset::bond_limits(|t| k.get(t).map(|&k| (k, 0.0)), mass_min, &mut l);
                 }
             }
             let out = try_mut(out as *mut [f64; NLIMITS], "limits")?;

@@ -110,6 +110,20 @@ pub fn diffusion(h: f64, d: f64, three_d: bool) -> f64 {
     timestep::diffusion_coefficient(three_d) * h * h / d
 }
 
+/// The limits of bonds with force 2K (r − r₀) + b ṙ (`bond_style kv`, and `harmonic` with b = 0)
+/// as their fixed-step warning gives them (rust/bond/kv.rs, measured in tests/test_bond_kv.py):
+/// the spring √(m/K) and the dashpot m/b, for each bond type `t` ≥ 1 whose (K, b) `coeff` gives,
+/// with `mass_min[t]` the smallest mass of a group atom carrying such a bond (+∞: none).
+pub fn bond_limits(coeff: impl Fn(usize) -> Option<(f64, f64)>, mass_min: &[f64], out: &mut Limits) {
+    for (t, &m) in mass_min.iter().enumerate().skip(1) {
+        let Some((k, b)) = coeff(t) else { continue };
+        if m.is_finite() && m > 0.0 {
+            out.tighten(StepLimit::Spring, (m / k).sqrt());
+            out.tighten(StepLimit::Dashpot, m / b);
+        }
+    }
+}
+
 /// The owned atoms' motion and the fix's group, for the limits a pair style evaluates: the
 /// velocities, the forces and masks of the first `mask.len()` atoms.
 pub struct Motion<'a> {
@@ -269,6 +283,20 @@ mod tests {
         // h = 0.5, D = 0.05: 0.1 * 0.25/0.05 = 0.5 in 2D, 0.45 in 3D
         assert_relative_eq!(diffusion(0.5, 0.05, false), 0.5, max_relative = 1e-15);
         assert_relative_eq!(diffusion(0.5, 0.05, true), 0.45, max_relative = 1e-15);
+    }
+
+    #[test]
+    fn bond_limits_are_the_spring_and_the_dashpot_of_the_lightest_atom() {
+        let mut l = Limits::default();
+        // type 1: K = 4, b = 0 (no dashpot); type 2: K = 100, b = 5; type 3 unset; masses 2, 0.5, 1
+        let coeff = |t: usize| [None, Some((4.0, 0.0)), Some((100.0, 5.0)), None][t];
+        bond_limits(coeff, &[f64::INFINITY, 2.0, 0.5, 1.0], &mut l);
+        assert_eq!(l.get(StepLimit::Spring), (0.5f64 / 100.0).sqrt());
+        assert_eq!(l.get(StepLimit::Dashpot), 0.5 / 5.0);
+        let mut l = Limits::default();
+        bond_limits(coeff, &[f64::INFINITY, 2.0, f64::INFINITY], &mut l);
+        assert_eq!(l.get(StepLimit::Spring), (2.0f64 / 4.0).sqrt());
+        assert_eq!(l.get(StepLimit::Dashpot), f64::INFINITY);
     }
 
     #[test]

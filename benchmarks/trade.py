@@ -3,8 +3,10 @@
 
   --case cavity       Rayleigh collapse of a cylindrical cavity (examples/nasg_cavity/collapse.py):
                       error of the collapse time and of R(t) against the analytic collapse, over
-                      resolution (--nr, particles per R0), time-step factor (--cfl, dt = cfl h/c)
-                      and kernel (--kernel lucy wendland).
+                      resolution (--nr, particles per R0), time-step factor (--cfl, dt = cfl h/c),
+                      the adaptive step (--adaptive CFL ...: fix sph/dt/reset every 10 steps with
+                      that cfl, the run stopping at the same simulated time) and kernel (--kernel
+                      lucy wendland).
   --case channel      heated channel with Arrhenius viscosity (examples/heated_channel/channel.py,
                       whose comparison with the analytic base flow is reused): error of the
                       velocity profile over resolution (--ny, spacings across), diffusion
@@ -97,8 +99,10 @@ def store(d, r):
 
 # ---------------------------------------------------------------- cavity collapse
 
-def cavity_point(args, work, nr, cfl, kernel):
-    d = os.path.join(work, f"nr{nr}_cfl{cfl}_{kernel}" + (f"_t{args.tend}" if args.tend else ""))
+def cavity_point(args, work, nr, cfl, kernel, adaptive=None):
+    """One run at dt = cfl h/c, or (adaptive: fix sph/dt/reset's cfl) with the adaptive step."""
+    step = f"cfl{cfl}" if adaptive is None else f"adaptive{adaptive}"
+    d = os.path.join(work, f"nr{nr}_{step}_{kernel}" + (f"_t{args.tend}" if args.tend else ""))
     os.makedirs(d, exist_ok=True)
     r = cached(d, args.reuse)
     if r:
@@ -108,11 +112,14 @@ def cavity_point(args, work, nr, cfl, kernel):
         return r
     cmd = [sys.executable, COLLAPSE, "--nr", str(nr), "--np", str(args.np), "--out", d,
            "--var", "cfl", str(cfl), "--var", "kernel", kernel]
+    if adaptive is not None:
+        cmd += ["--var", "adaptive", str(adaptive)]
     if args.tend:
         cmd += ["--var", "tend", str(args.tend)]
     with Meter() as m:
         p = subprocess.run(cmd, capture_output=True, text=True, stdin=subprocess.DEVNULL)
-    res = {"nr": nr, "cfl": cfl, "kernel": kernel, "np": args.np, "wall": m.wall, "cpu": m.cpu,
+    res = {"nr": nr, "cfl": cfl if adaptive is None else f"adaptive {adaptive}", "kernel": kernel, "np": args.np,
+           "wall": m.wall, "cpu": m.cpu,
            "load": m.load, "ok": p.returncode == 0}
     if p.returncode != 0:
         res["error"] = (p.stdout + p.stderr)[-800:]
@@ -132,8 +139,9 @@ def cavity(args, work):
     rows = []
     for kernel in args.kernel:
         for nr in args.nr:
-            for cfl in args.cfl:
-                r = cavity_point(args, work, nr, cfl, kernel)
+            for cfl, adaptive in [(c, None) for c in args.cfl] + [(0.025, a) for a in args.adaptive]:
+                r = cavity_point(args, work, nr, cfl, kernel, adaptive)
+                cfl = r["cfl"]
                 rows.append(r)
                 print(f"{kernel:9s} nr={nr:3d} cfl={cfl:<6} " + (
                     f"t_c ratio {fmt(r.get('t_c_ratio'), '.4f')}  max dev {fmt(r.get('max_dev'), '.4f')}  "
@@ -384,11 +392,13 @@ def plot(out, png):
         groups = {}
         for r in rows:
             groups.setdefault((r["kernel"], r[knob]), []).append(r)
-        values = sorted({v for _, v in groups})
-        for (kernel, val), pts in sorted(groups.items()):
+        values = sorted({v for _, v in groups}, key=str)  # a number, or "adaptive <cfl>"
+        for (kernel, val), pts in sorted(groups.items(), key=lambda g: (g[0][0], str(g[0][1]))):
             pts.sort(key=lambda r: r["cpu"])
             marker, ls = ("o", "-") if kernel == "lucy" else ("s", "--")
             text = fmt_knob.format(val) if case != "hydrostatic" else pts[0]["label"]
+            if isinstance(val, str):  # fix sph/dt/reset's cfl
+                text = f"fix sph/dt/reset, cfl {val.split()[-1]}"
             ax.loglog([r["cpu"] for r in pts], [r[key] for r in pts], marker=marker, ls=ls, ms=4, lw=1,
                       color=f"C{values.index(val)}", label=f"{kernel}, {text}")
             for r in pts:
@@ -419,6 +429,8 @@ def main():
     ap.add_argument("--kernel", nargs="+", default=["lucy", "wendland"])
     ap.add_argument("--nr", type=int, nargs="+", default=[6, 8, 10, 12], help="cavity: particles per R0")
     ap.add_argument("--cfl", type=float, nargs="+", default=[0.025, 0.05], help="cavity: dt / (h/c)")
+    ap.add_argument("--adaptive", type=float, nargs="*", default=[],
+                    help="cavity: fix sph/dt/reset's cfl (its acoustic limit is 0.125 h/(c + |v|): 0.2 starts at 0.025 h/c)")
     ap.add_argument("--ny", type=int, nargs="+", default=[20, 40, 80], help="channel: spacings across (even)")
     ap.add_argument("--fdiff", type=float, nargs="+", default=[0.05, 0.03, 0.015], help="channel: dt / (h^2/nu)")
     ap.add_argument("--m", type=float, default=2.0, help="channel: viscosity ratio mu(Tc)/mu(Th)")

@@ -36,7 +36,7 @@ using namespace dmp;
 
 FixSPHDtReset::FixSPHDtReset(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), core(dmp_dt_reset_new()), name(style_label("fix", arg)), respa(false), warned_none(false),
-    last_set(-1), governed(0)
+    last_set(-1), dt_set(0.0), governed(0)
 {
   if (!core) error->all(FLERR, name + ": lammps-dmp internal error: cannot create the fix");
   int64_t n = 0;
@@ -64,9 +64,12 @@ int FixSPHDtReset::setmask()
   return END_OF_STEP;
 }
 
+// a `timestep` command since this fix last set the step does not outlast it: the fix's step
+// stands until its next evaluation (restored here, before the integrators' setup checks use it)
 void FixSPHDtReset::init()
 {
   respa = utils::strmatch(update->integrate_style, "^respa");
+  if (last_set >= 0 && update->dt != dt_set) apply(dt_set);
 }
 
 // a run that starts on a multiple of N sets its step from the state it starts in; one that
@@ -118,6 +121,7 @@ void FixSPHDtReset::set_step()
   double dt = update->dt;
   check_outcome(lmp, dmp_dt_reset_step(core, limits, update->dt, &dt, &governed, &err), err);
   last_set = update->ntimestep;
+  dt_set = dt;
   if (governed == 0 && !warned_none) {
     warned_none = true;
     if (comm->me == 0)
@@ -125,7 +129,11 @@ void FixSPHDtReset::set_step()
                                 " (no lammps-dmp pair style, bond_style kv or harmonic acts on them): the time step stays " +
                                 std::to_string(dt));
   }
-  if (dt == update->dt) return;
+  if (dt != update->dt) apply(dt);
+}
+
+void FixSPHDtReset::apply(double dt)
+{
   update->update_time();
   update->dt = dt;
   update->dt_default = 0;

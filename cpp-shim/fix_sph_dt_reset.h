@@ -27,9 +27,11 @@ class FixSPHDtReset : public LAMMPS_NS::Fix {
   bool respa;
   bool warned_none;
   LAMMPS_NS::bigint last_set;    // the step the limits were last evaluated at (-1: never)
+  double dt_set;                  // the step this fix set then
   int governed;       // what set the step: 0 kept, 1-6 a limit, 7 min, 8 max
   double limits[DMP_DT_RESET_NLIMITS];
   void set_step();
+  void apply(double dt);    // hand the step to LAMMPS and every class that caches it
 };
 
 LAMMPS_NS::Fix *create_fix_sph_dt_reset(LAMMPS_NS::LAMMPS *lmp, int narg, char **arg);

@@ -1,7 +1,7 @@
 """fix sph/dt/reset: each limit against a value computed here from its formula, the step it sets
 and the time it books, the same step sequence on 1, 2 and 4 ranks, a restart that continues the
-sequence, and a scene that fails with a fixed step the fixed-step check accepts but runs with
-the adaptive one.
+sequence, and a scene that fails with the fixed step the fixed-step check warns about (its local
+sound speed) but runs with the adaptive one.
 
 Run from the repository root:  /usr/bin/python3 -m unittest -v tests.test_dt_reset
 """
@@ -127,6 +127,12 @@ class Limits(unittest.TestCase):
         self.assertEqual(r["acoustic"], math.inf)
         self.assertEqual(r["governed"], 4)
         self.close(r["dt"], 0.8 * 0.5, "dt")
+
+    def test_a_timestep_command_between_runs_does_not_outlast_the_fixs_step(self):
+        # the fix's step stands until its next evaluation (step 10), whatever the deck set since
+        t = two("pair_style sph/taitwater\npair_coeff * * 1.0 10.0 0.1 0.5", steps="5\ntimestep 0.5\nrun 0")
+        self.assertEqual([r["step"] for r in t], [0, 5, 5])
+        self.assertEqual(t[-1]["dt"], t[0]["dt"])
 
     def test_min_and_max_bound_the_step(self):
         pair = "pair_style sph/taitwater\npair_coeff * * 1.0 10.0 0.1 0.5"
@@ -256,12 +262,13 @@ class Runs(unittest.TestCase):
         at50 = [r[1] for r in whole.thermo() if r[0] == 50][0]
         self.assertEqual((got[0][0], got[0][1]), (55, at50), "step 55 keeps the step set at step 50")
 
-    def test_a_scene_that_fails_with_an_accepted_fixed_step_runs_with_the_adaptive_one(self):
-        # dt = 0.03 is inside the fixed-step check's acoustic limit 0.125 h/c0 = 0.03125 (no
-        # warning), but 1.46 times the drop's local limit 0.125 h/(1.15^3 c0)
+    def test_a_scene_that_fails_with_the_warned_about_fixed_step_runs_with_the_adaptive_one(self):
+        # dt = 0.03 is inside 0.125 h/c0 = 0.03125, but 1.46 times the drop's local limit
+        # 0.125 h/(1.15^3 c0), which the fixed-step check names
         fixed = lmptest.run(DROP + "timestep 0.03\n" + THERMO.replace("f_dt[2]", "cpu") + "run 900\n")
         self.assertNotEqual(fixed.rc, 0, "the fixed step ran:\n" + fixed.output[-2000:])
-        self.assertNotIn("WARNING", fixed.output)
+        self.assertIn("pair_style sph/taitwater: timestep 0.03 exceeds the acoustic limit dt < 0.125 h/c = 0.0205474 "
+                      "(type 1: h = 2.5, c = 15.2087) by a factor 1.46004", fixed.output)
         self.assertTrue(any("density rho = -" in l or "blown up" in l for l in fixed.errors()), fixed.errors())
         adaptive = lmptest.run(DROP + "fix dt all sph/dt/reset 10 1.0\ntimestep 0.03\n" + THERMO + "run 900\n")
         self.assertEqual(adaptive.rc, 0, adaptive.output[-2000:])

@@ -106,8 +106,10 @@ impl<E: EquationOfState, M: ViscousTerm> PairStyle for ForceStyle<E, M> {
         b.table.init(&b.label, E::PER_TYPE, false)
     }
 
+    /// The sound speed is each atom's local one ([`EquationOfState::sound_speed`]: a compressed
+    /// NASG or Tait liquid's, an ideal gas's adiabatic one), as `fix sph/dt/reset` uses it.
     fn local_type_stats(&self, p: &Particles, out: &mut [[f64; 3]]) {
-        let sound = |k: usize, t: usize| E::state(&self.coeffs[t], self.atom(p, k, t))[1];
+        let sound = |k: usize, t: usize| E::sound_speed(&self.coeffs[t], self.atom(p, k, t));
         let mu_over_rho = |k: usize, t: usize, rho: f64| {
             let law = self.laws.get(t)?.as_ref()?;
             atom_viscosity(law, p.esph[k], p.cv.get(k).copied().unwrap_or(f64::NAN)).ok().map(|mu| mu / rho)

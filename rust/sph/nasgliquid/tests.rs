@@ -363,3 +363,27 @@ fn nasgliquid_coefficient_errors_name_the_argument() {
         e.0
     );
 }
+
+/// The fixed-step check and `fix sph/dt/reset` read the sound speed at each atom's NASG state,
+/// not the reference c0 of `pair_coeff` (10 here).
+#[test]
+fn nasgliquid_time_step_limits_use_the_local_sound_speed() {
+    use crate::sph::dt_reset::{Limits, Motion, StepLimit};
+    let mut c = Cloud::random(3, false, 9, 1);
+    let m = c.mass[1];
+    c.rho = vec![1.2, 1.0, 1.0];
+    c.esph = vec![50.0 * m; 3];
+    let p = style(PairKind::NasgLiquid, 1, &[&NASG_COEFF], &[]);
+    let n = NasgParams { gamma: 1.19, p_inf: 70.0, b: 0.3, q: -2.0, q_prime: 0.1, cv: 1.5, cp: 2.0 };
+    let c_local = (0..3).map(|k| nasg_sound_speed(c.rho[k], 50.0, &n)).fold(0.0, f64::max);
+    assert!((c_local - 2.845).abs() < 1e-3, "{c_local}"); // rho = 1.2, e = 50
+    let mut stats = vec![[0.0; 3]; 2];
+    p.local_type_stats(&c.particles(), &mut stats);
+    assert_eq!(stats[1][0], c_local);
+    // at rest, without forces: the acoustic limit alone, 0.125 h/c at the fastest sound
+    let (v, f, mask) = (vec![[0.0; 3]; 3], vec![[0.0; 3]; 3], vec![1; 3]);
+    let mut l = Limits::default();
+    p.atom_limits(&c.particles(), &Motion { v: &v, f: &f, mask: &mask, groupbit: 1, three_d: false }, &mut l);
+    assert_eq!(l.get(StepLimit::Acoustic), 0.125 * 0.5 / c_local);
+    assert_eq!(l.get(StepLimit::Force), f64::INFINITY);
+}

@@ -128,6 +128,13 @@ class Limits(unittest.TestCase):
         self.assertEqual(r["governed"], 4)
         self.close(r["dt"], 0.8 * 0.5, "dt")
 
+    def test_heatgasliquid_diffusion_limit_at_the_atoms_density(self):
+        # one liquid, kappa = 0.6, Cp = 0.0418 per particle of mass 1; arithmetic mean: K/2 = 0.6
+        t = two("pair_style sph/heatgasliquid liquid * 0.6 293.15 0.0 0.0418\npair_coeff * * 2.5", fix="0.8")
+        r = t[0]
+        self.close(r["heat"], 0.1 * 1.0 * 0.0418 * 2.5**2 / 0.6, "heat diffusion at rho = 1 (2D)")
+        self.assertEqual((r["acoustic"], r["governed"]), (math.inf, 4))
+
     def test_a_timestep_command_between_runs_does_not_outlast_the_fixs_step(self):
         # the fix's step stands until its next evaluation (step 10), whatever the deck set since
         t = two("pair_style sph/taitwater\npair_coeff * * 1.0 10.0 0.1 0.5", steps="5\ntimestep 0.5\nrun 0")

@@ -106,6 +106,12 @@ class Limits(unittest.TestCase):
         self.assertEqual(r["governed"], 3)
         self.close(r["dt"], 0.5 * r["viscous"], "dt")
 
+    def test_viscous_limit_of_a_viscosity_law(self):
+        # viscosity constant 2 replaces Morris' mu = 0.2 of pair_coeff: nu = 2/rho, largest at rho = 1
+        t = two("viscosity constant 2.0\npair_style sph/taitwater/morris\npair_coeff * * 1.0 10.0 0.2 0.5",
+                fix="0.5 acoustic no force no")
+        self.close(t[0]["viscous"], C_V * 0.25 / 2.0, "viscous (law)")
+
     def test_nasgliquid_acoustic_limit_uses_the_local_sound_speed_not_c0(self):
         coeff = "12.0 0.1 2.5 2.0 1.5 1.19 70 0.3 -2 0.1"  # c0 alpha h Cp Cv gamma Pinf b q q'
         t = two("pair_style sph/nasgliquid\npair_coeff * * " + coeff, rho1=1.2, rho2=1.0, e=50.0)

@@ -101,7 +101,7 @@ void FixSPHDtReset::set_step()
     int dim = 0;
     bonds.kv = static_cast<DmpBondKV *>(force->bond->extract("dmp_bond_kv", dim));
     if (!bonds.kv && utils::strmatch(force->bond_style, "^harmonic$"))
-      bonds.harmonic_k = static_cast<double *>(force->bond->extract("kappa", dim));
+      bonds.harmonic_k = compat::harmonic_bond_k(force->bond);
     auto mass = [&](int i) { return atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]]; };
     for (int n = 0; n < neighbor->nbondlist; n++) {
       const int *b = neighbor->bondlist[n];

@@ -16,6 +16,7 @@
 #define DMP_LAMMPS_COMPAT_H
 
 #include "atom_vec.h"
+#include "bond.h"
 #include "comm.h"
 #include "domain.h"
 #include "neighbor.h"
@@ -119,6 +120,17 @@ inline void minimum_image(LAMMPS_NS::Domain *domain, const char *file, int line,
   (void) file;
   (void) line;
   domain->minimum_image(delta);
+#endif
+}
+
+// ---- BondHarmonic::extract: its K is "kappa" on 29 Sep 2021, "k" on 4 Feb 2025 and later
+inline double *harmonic_bond_k(LAMMPS_NS::Bond *bond)
+{
+  int dim = 0;
+#if DMP_LAMMPS_VERSION >= 20250204
+  return static_cast<double *>(bond->extract("k", dim));
+#else
+  return static_cast<double *>(bond->extract("kappa", dim));
 #endif
 }
 

@@ -16,9 +16,11 @@
 #define DMP_LAMMPS_COMPAT_H
 
 #include "atom_vec.h"
+#include "bond.h"
 #include "comm.h"
 #include "domain.h"
 #include "neighbor.h"
+#include "output.h"
 #include "pair.h"
 
 #include <string>
@@ -118,6 +120,28 @@ inline void minimum_image(LAMMPS_NS::Domain *domain, const char *file, int line,
   (void) file;
   (void) line;
   domain->minimum_image(delta);
+#endif
+}
+
+// ---- BondHarmonic::extract: its K is "kappa" on 29 Sep 2021, "k" on 4 Feb 2025 and later
+inline double *harmonic_bond_k(LAMMPS_NS::Bond *bond)
+{
+  int dim = 0;
+#if DMP_LAMMPS_VERSION >= 20250204
+  return static_cast<double *>(bond->extract("k", dim));
+#else
+  return static_cast<double *>(bond->extract("kappa", dim));
+#endif
+}
+
+// ---- Output::reset_dt: a new time step reaches the outputs scheduled by simulation time (dump
+// and restart every/time); 4 Feb 2025 and later have it, 29 Sep 2021 has no time-based output
+inline void output_reset_dt(LAMMPS_NS::Output *output)
+{
+#if DMP_LAMMPS_VERSION >= 20250204
+  output->reset_dt();
+#else
+  (void) output;
 #endif
 }
 

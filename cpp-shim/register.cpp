@@ -76,6 +76,10 @@ const std::vector<Entry<Force::PairCreator>> &pair_table()
     std::vector<Entry<Force::PairCreator>> t;
     DmpError err;
     int n = dmp_pair_registry(-1, nullptr, nullptr, nullptr, &err);    // the count alone
+    if (n <= 0) {
+      fprintf(stderr, "lammps-dmp: the core's registry of pair styles is empty or unreadable: %s\n", n < 0 ? err.text : "");
+      exit(1);
+    }
     for (int i = 0; i < n; i++) {
       const char *name = nullptr;
       int kind = -1;

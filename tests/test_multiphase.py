@@ -1,14 +1,17 @@
 """pair_style sph/multiphase at the deck level: water under air at 1000:1 at rest keeps its
 interface (benchmarks/multiphase_rest.lmp, the case of doc/pair_sph_multiphase.md's first row;
 with the density summed, also its speeds below 1 % of sqrt(g H) and its layers' hydrostatic pressure),
+Hysing's rising bubble (case 1) at the example's coarse resolution,
 the same thermo on 1, 2 and 4 ranks, and a scene of two phases without viscosity or external
 forces keeps its total energy (kinetic + every particle's esph).
 
 Run from the repository root:  /usr/bin/python3 -m unittest -v tests.test_multiphase
 """
+import json
 import math
 import os
 import re
+import subprocess
 import unittest
 
 from tests import lmptest
@@ -270,3 +273,30 @@ class DensitySummation(unittest.TestCase):
             rows = lmptest.thermo_blocks(r.stdout)[0][1]
             self.assertEqual(len(rows), len(ref))
             self.assertLess(lmptest.thermo_diff(ref, rows), 1e-9, "%d ranks %s" % (np, more))
+
+
+BUBBLE = os.path.join(lmptest.ROOT, "examples", "rising_bubble", "bubble.py")
+
+
+class RisingBubble(unittest.TestCase):
+    """Hysing et al.'s test case 1 at the example's coarse resolution (20 spacings per unit, 800
+    fluid particles, both phases at sound speed 30): the largest rise velocity within 3 % and the
+    centroid at t = 3 within 2 % of the benchmark's values (issue #25's targets). The circularity's
+    2 % is not met at this resolution (measured: 0.8647, -4.1 %); the example's full resolution
+    (doc/pair_sph_multiphase.md) is where it is measured."""
+
+    def test_rise_velocity_and_centroid(self):
+        out = lmptest.workdir("rising_bubble")
+        p = subprocess.run(["/usr/bin/python3", BUBBLE, "--preset", "coarse", "--np", "1", "--out", out],
+                           capture_output=True, text=True, timeout=900, stdin=subprocess.DEVNULL)
+        self.assertEqual(p.returncode, 0, p.stdout[-2000:] + p.stderr[-2000:])
+        with open(os.path.join(out, "bubble.json")) as fh:
+            res = json.load(fh)
+        v, t = res["rise_velocity_max"]
+        ref_v, _ = res["reference"]["rise_velocity_max"]
+        # measured: 0.2427 at t = 1.145 (+0.4 %); 0.2494 (+3.2 %) with both sound speeds 15
+        self.assertLess(abs(v / ref_v - 1), 0.03, "largest rise velocity %.4f at t = %.3f" % (v, t))
+        # measured: 1.0739 (-0.7 %)
+        self.assertLess(abs(res["centroid_t3"] / res["reference"]["centroid_t3"] - 1), 0.02, res["centroid_t3"])
+        # the measure itself: the disc of lattice particles at the release is round to 1 %
+        self.assertGreater(res["circularity"][0]["circularity"], 0.99)

@@ -22,6 +22,7 @@ PICTURES = {
     "kv_ring": ([], "kv_ring/kv_ring.png"),
     "nasg_cavity": (["coarse"], "nasg_cavity/coarse/collapse.png"),  # full: 5.5 min more
     "gas_bubble": ([], "gas_bubble/gas_bubble.png"),
+    "rising_bubble": ([], "rising_bubble/full/bubble.png"),
     "heated_channel": ([], "heated_channel/full/channel.png"),
     "python_fields": ([], "python_fields/fields.png"),
 }

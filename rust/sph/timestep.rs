@@ -22,7 +22,8 @@ pub const VISCOUS: f64 = 0.04;
 
 /// The capillary coefficient: dt < C_s √(ρ̄ h³/(2π σ)), ρ̄ the mean density of the two phases:
 /// Brackbill, Kothe & Zemach 1992's limit with Morris 2000's factor 0.25 on the smoothing length
-/// h/2 (0.25/2^1.5 on the support h). Taken from the literature, not yet measured on our loops.
+/// h/2 (0.25/2^1.5 on the support h). From the literature; on our loops it is conservative by at
+/// least 2.6× (a drop at equal densities, σ = 4, held to 0.23 √(ρ h³/(2πσ)): pair_sph_multiphase.md).
 pub const CAPILLARY: f64 = 0.088_388_347_648_318_44;
 
 /// The diffusion coefficient: dt < C_d h²/ν (heat: ν = D = κ/(ρ c)).

@@ -300,3 +300,35 @@ class RisingBubble(unittest.TestCase):
         self.assertLess(abs(res["centroid_t3"] / res["reference"]["centroid_t3"] - 1), 0.02, res["centroid_t3"])
         # the measure itself: the disc of lattice particles at the release is round to 1 %
         self.assertGreater(res["circularity"][0]["circularity"], 0.99)
+
+
+DAM = os.path.join(lmptest.ROOT, "benchmarks", "dam_break_air.lmp")
+# Martin & Moyce (1952), n^2 = 2: (T, Z) of the surge front (as benchmarks/trade.py has them)
+MARTIN_MOYCE = [(0.832, 1.217), (1.219, 1.474), (1.997, 2.292), (2.547, 2.995)]
+
+
+class DamBreakAir(unittest.TestCase):
+    """The water column collapsing in air at 1000:1 (benchmarks/dam_break_air.lmp, 20 particles
+    across the column, 14 276 particles) to T = 2.6: the front against Martin & Moyce. Measured:
+    +3.3 %, +5.6 %, -0.8 %, -4.0 % at their four points up to T = 2.547, the same as at 40 across
+    within 1.5 % (doc/pair_sph_multiphase.md)."""
+
+    def test_the_front_at_martin_and_moyce_points(self):
+        with open(DAM) as fh:
+            r = lmptest.run(fh.read(), args=["-var", "n", "20", "-var", "Tend", "2.6", "-var", "nout", "20",
+                                             "-var", "p0", "0.3", "-var", "c", "20"])
+        self.assertEqual(r.rc, 0, r.output[-3000:])
+        header, rows = lmptest.thermo_blocks(r.stdout)[-1]
+        T = [row[header.index("v_T")] for row in rows]
+        Z = [row[header.index("v_front")] for row in rows]
+        self.assertGreater(T[-1], 2.59)
+        for t, z in MARTIN_MOYCE:
+            k = next(i for i in range(1, len(T)) if T[i] >= t)
+            front = Z[k - 1] + (Z[k] - Z[k - 1]) * (t - T[k - 1]) / (T[k] - T[k - 1])
+            if t < 1.5:
+                # the first points: the front runs ahead of the experiment's (whose gate was lifted)
+                self.assertGreater(front, z, "front %.3f at T = %.3f" % (front, t))
+            else:
+                # issue #25's 5 %, which holds to T = 2.55 (beyond it the front lags, as the
+                # single-phase run's does)
+                self.assertLess(abs(front / z - 1), 0.05, "front %.3f at T = %.3f" % (front, t))

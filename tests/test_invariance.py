@@ -148,6 +148,17 @@ CASES = {
              "compute mu all sph/viscosity/atom\ncompute mus all reduce sum c_mu\n"
              "compute e all sph/e/atom\ncompute es all reduce sum c_e",
         columns="c_mus c_es"),
+    # sph/multiphase: a layer of ideal gas in Tait liquid, the density summed (its reverse and
+    # forward communication before the forces) and surface tension between them (three passes)
+    "multiphase-summation-sigma-idealgas": dict(
+        dim=2, ntypes=2, types="region gas block INF INF INF {wall} INF INF\nset region gas type 2",
+        state="set type 2 sph/e 2.5",
+        body="pair_style sph/multiphase kernel wendland density summation\n"
+             "pair_coeff 1 1 tait 1.0 10.0 1.0 0.05 2.5\npair_coeff 2 2 idealgas 1.4 0.05 2.5\n"
+             "pair_coeff 1 2 0.05 2.5 sigma 0.1\nfix 1 all sph\n"
+             "compute rho all sph/rho/atom\ncompute e all sph/e/atom\n"
+             "compute rs all reduce sum c_rho\ncompute es all reduce sum c_e",
+        columns="c_rs c_es"),
     "viscosity-monaghan-idealgas-3d": dict(
         dim=3, e=100.0,
         body="pair_style sph/idealgas\npair_coeff * * 0.2 2.1\nviscosity arrhenius 0.01 50.0\nfix 1 all sph\n"

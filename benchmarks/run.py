@@ -125,6 +125,9 @@ def cases(mode):
         box_case("box 1e5 arrhenius", 46, steps(100), base="box 1e5", law="arrhenius"),
         box_case("box 1e5 morris arrhenius", 46, steps(100), "morris", base="box 1e5 morris", law="arrhenius"),
         box_case("box 1e5 wendland", 46, steps(100), base="box 1e5", kernel="wendland"),
+        # sph/multiphase on one Tait phase against sph/taitwater/morris on the same particles
+        box_case("box 1e5 multiphase", 46, steps(100), "multiphase", base="box 1e5 morris"),
+        box_case("box 1e5 multiphase summation", 46, steps(100), "multiphasesum", base="box 1e5 morris"),
         # the virial tally costs only on the steps whose thermo output needs the pressure
         box_case("box 1e5 virial every step", 46, steps(100), base="box 1e5", every=1),
     ]

@@ -332,3 +332,84 @@ class DamBreakAir(unittest.TestCase):
                 # issue #25's 5 %, which holds to T = 2.55 (beyond it the front lags, as the
                 # single-phase run's does)
                 self.assertLess(abs(front / z - 1), 0.05, "front %.3f at T = %.3f" % (front, t))
+
+
+# A layer of ideal gas (type 2, density 0.001 of the liquid's, at T = 1 by the gas law) in Tait
+# liquid (type 1, at T = 2 by sph/heatgasliquid's liquid law T_l0 + (E - E_l0)/Cp_l), the density
+# summed, surface tension between them; {pair} is the pair style and its coefficients.
+HEAT = lmptest.square_lattice(16, 16, ntypes=2, upper_type=2, boundary="p p p") + """\
+mass            2 0.001
+set             type 2 sph/rho 0.001
+set             type 1 sph/e 3.0
+set             type 2 sph/e 0.0025
+variable        vx atom 0.005*sin(2*PI*y/16)
+velocity        all set v_vx 0.0 0.0
+{pair}
+fix             integrate all sph
+fix             2d all enforce2d
+compute         e all sph/e/atom
+compute         t all sph/heatgasliquid/t/atom
+group           liquid type 1
+group           gas type 2
+compute         eg gas reduce sum c_e
+compute         el liquid reduce sum c_e
+compute         tg gas reduce ave c_t
+variable        etotal equal ke+c_eg+c_el
+timestep        0.002
+thermo          50
+thermo_style    custom step ke c_el c_eg v_etotal c_tg
+thermo_modify   norm no format float %.15g
+run             400
+"""
+MULTIPHASE = """\
+{head}
+pair_coeff      1 1 {p}tait 1.0 10.0 1.0 0.01 3.0
+pair_coeff      2 2 {p}idealgas 1.4 1.0e-5 3.0
+pair_coeff      1 2 {p}2.0e-5 3.0 sigma 0.2"""
+
+
+def heat_deck(kappa):
+    """The scene with sph/heatgasliquid beside sph/multiphase (conductivities kappa)."""
+    head = ("pair_style      hybrid/overlay sph/multiphase kernel wendland density summation "
+            "sph/heatgasliquid liquid 1 {k} 1.0 2.0 1.0 gas 2 {k} gamma 1.4 R 1.0 molar_mass 1.0 "
+            "mean harmonic kernel wendland".format(k=kappa))
+    pair = MULTIPHASE.format(head=head, p="sph/multiphase ") + "\npair_coeff      * * sph/heatgasliquid 3.0"
+    return HEAT.replace("{pair}", pair)
+
+
+class HeatAcrossTheInterface(unittest.TestCase):
+    """sph/heatgasliquid beside sph/multiphase (pair_style hybrid/overlay): the multiphase style's
+    forces, density sum and surface tension through hybrid's lists are those it gives alone, and
+    heat flows from the liquid into the gas without adding energy."""
+
+    def test_alone_and_under_hybrid_overlay_alike(self):
+        alone = HEAT.replace("{pair}", MULTIPHASE.format(head="pair_style      sph/multiphase kernel wendland "
+                                                                "density summation", p=""))
+        # (no temperature compute without sph/heatgasliquid: the column is not compared)
+        alone = alone.replace("compute         t all sph/heatgasliquid/t/atom", "compute         t all sph/e/atom")
+        # with conductivities of 1e-12 the exchange changes the gas's energy (and so its
+        # pressure) by about 1e-12 of it over the run
+        runs = [lmptest.run(alone), lmptest.run(heat_deck("1.0e-12"))]
+        for r in runs:
+            self.assertEqual(r.rc, 0, r.output[-3000:])
+        a, b = (lmptest.thermo_blocks(r.stdout)[0][1] for r in runs)
+        self.assertGreater(max(row[1] for row in a), 1e-6)
+        self.assertLess(lmptest.thermo_diff([row[:4] for row in a], [row[:4] for row in b]), 1e-9)
+
+    def test_heat_flows_into_the_gas_and_adds_no_energy(self):
+        runs = [lmptest.run(heat_deck("0.05")), lmptest.run(heat_deck("1.0e-12"))]
+        for r in runs:
+            self.assertEqual(r.rc, 0, r.output[-3000:])
+        rows, still = (lmptest.thermo_blocks(r.stdout)[0][1] for r in runs)
+        first, last = rows[0], rows[-1]
+        # the gas warms (its mean temperature by the gas law, esph (gamma - 1) M / (R m)):
+        # measured 1 -> 1.86 over the run, and by 3.7 % with the exchange off
+        self.assertGreater(last[5], 1.5 * first[5])
+        self.assertLess(still[-1][5], 1.1 * first[5])
+        # what the gas gains the liquid loses: kinetic + internal energy with the exchange on
+        # equals that with it off at every row (measured: 3e-8 of it; both drift by 2.8e-4 of it
+        # over the run, the same with and without viscosity and surface tension, 3.3e-5 at
+        # half the step: the integration of this violent start, where the gas at a thousandth of
+        # the liquid's pressure is crushed, not the exchange)
+        for a, b in zip(rows, still):
+            self.assertLess(abs(a[4] - b[4]), 1e-6 * abs(b[4]), "step %d" % a[0])

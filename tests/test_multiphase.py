@@ -164,9 +164,34 @@ class Energy(unittest.TestCase):
         self.assertGreater(exchanged, 1e-3, "the internal energies change")
         self.assertLess(drift, 1e-3, "total energy drift, in units of the initial kinetic energy")
 
-
-if __name__ == "__main__":
-    unittest.main()
+    def test_total_energy_is_kept_with_the_density_summed(self):
+        """The same with `density summation`, the reference density being the lattice's summed
+        one (a run 0 measures it; otherwise the phases start off their pressures and the scene is
+        not gentle): the summed form's forces and energy rates conserve energy by construction,
+        so only the integration's error is left."""
+        calibrate = """\
+compute         rho all sph/rho/atom
+group           water type 1
+compute         rw water reduce ave c_rho
+thermo_style    custom step c_rw
+run             0
+variable        rw equal $(c_rw)
+pair_coeff      1 1 tait ${rw} 10.0 1.0 0.0 3.0
+set             type 2 sph/e $(1.0/(0.4*v_rw))
+"""
+        deck = ENERGY.replace("pair_style      sph/multiphase kernel wendland",
+                              "pair_style      sph/multiphase kernel wendland density summation")
+        deck = deck.replace("fix             integrate all sph", calibrate + "fix             integrate all sph")
+        r = lmptest.run(deck)
+        self.assertEqual(r.rc, 0, r.output[-3000:])
+        rows = lmptest.thermo_blocks(r.stdout)[-1][1]
+        ke0, e0 = rows[0][1], rows[0][3]
+        # measured: the internal energies exchange 1.4e-2 of the initial kinetic energy, the total
+        # drifts by 1.6e-8 of it (4.7e-10 at half the step; the continuity form's: 1.1e-4)
+        exchanged = max(abs(row[2] - rows[0][2]) for row in rows) / ke0
+        drift = max(abs(row[3] - e0) for row in rows) / ke0
+        self.assertGreater(exchanged, 1e-3, "the internal energies change")
+        self.assertLess(drift, 1e-6, "total energy drift, in units of the initial kinetic energy")
 
 
 LAPLACE = os.path.join(lmptest.ROOT, "benchmarks", "laplace_drop.lmp")
@@ -413,3 +438,7 @@ class HeatAcrossTheInterface(unittest.TestCase):
         # the liquid's pressure is crushed, not the exchange)
         for a, b in zip(rows, still):
             self.assertLess(abs(a[4] - b[4]), 1e-6 * abs(b[4]), "step %d" % a[0])
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -6,10 +6,11 @@ use super::boundary::{
     count, entry, from_c, guard, slice, slice_mut, try_mut, try_ref, vec3, vec3_mut, warning_outcome, words, DmpError,
 };
 use super::handles::{create, handle, object, release};
-use super::views::{cutsq_of, particles, raw_list, virial_request, DmpAtoms, DmpExchange, DmpNeighList, DmpVirial};
+use super::views::{cutsq_of, particles, raw_list, virial_request, DmpAtoms, DmpExchange, DmpNeighList, DmpVirial, RawList};
 use super::viscosity::DmpViscosity;
 use crate::args::UserError;
 use crate::sph::pair::{Comm, Exchange, PairCompute, PairKind, Positions, Role, Scene, SphPair};
+use crate::sph::rhosum::DensityScene;
 use crate::sph::Rates;
 
 /// An SPH pair style instance, owned by its C++ `Pair`, with its "pair_style <name>" label.
@@ -224,18 +225,11 @@ pub unsafe extern "C" fn dmp_pair_compute(
     unsafe {
         guard(err, || {
             let pair = object(p)?;
-            let (a, l) = (try_ref(atoms, "atoms")?, try_ref(list, "neighbour list")?);
+            let (a, list, cutsq) = pair_views(atoms, list, cutsq)?;
             let nall = count(a.nall);
-            let parts = particles(a);
             let mut out = Rates { f: vec3_mut(a.f, nall), drho: slice_mut(a.drho, nall), desph: slice_mut(a.desph, nall) };
-            let req = virial_request(virial, nall);
-            let cutsq = cutsq_of(cutsq, a.ntypes);
-            pair.compute(
-                &parts,
-                &mut out,
-                &Scene { list: &raw_list(l, nall)?, cutsq, three_d: dimension == 3, newton: newton != 0 },
-                req,
-            )
+            let scene = Scene { list: &list, cutsq, three_d: dimension == 3, newton: newton != 0 };
+            pair.compute(&particles(a), &mut out, &scene, virial_request(virial, nall))
         })
     }
 }
@@ -264,13 +258,10 @@ pub unsafe extern "C" fn dmp_pair_pass(
             let out = try_mut(exchange, "exchange")?;
             *out = DmpExchange::NONE;
             let pair = object(p)?;
-            let (a, l) = (try_ref(atoms, "atoms")?, try_ref(list, "neighbour list")?);
-            let nall = count(a.nall);
-            let parts = particles(a);
-            let f = vec3_mut(a.f, nall);
-            let cutsq = cutsq_of(cutsq, a.ntypes);
-            let scene = Scene { list: &raw_list(l, nall)?, cutsq, three_d: dimension == 3, newton: newton != 0 };
-            if let Some(x) = pair.pass(count(stage), &parts, f, &scene)? {
+            let (a, list, cutsq) = pair_views(atoms, list, cutsq)?;
+            let f = vec3_mut(a.f, count(a.nall));
+            let scene = Scene { list: &list, cutsq, three_d: dimension == 3, newton: newton != 0 };
+            if let Some(x) = pair.pass(count(stage), &particles(a), f, &scene)? {
                 *out = exchange_of(x);
             }
             Ok(())
@@ -302,7 +293,7 @@ pub unsafe extern "C" fn dmp_pair_density_pass(
             let out = try_mut(exchange, "exchange")?;
             *out = DmpExchange::NONE;
             let pair = object(p)?;
-            let (a, l) = (try_ref(atoms, "atoms")?, try_ref(list, "neighbour list")?);
+            let (a, list, cutsq) = pair_views(atoms, list, cutsq)?;
             let nall = count(a.nall);
             let g = Positions {
                 nlocal: a.nlocal.clamp(0, a.nall.max(0)) as usize,
@@ -311,8 +302,7 @@ pub unsafe extern "C" fn dmp_pair_density_pass(
                 mass: slice(a.mass, count(a.ntypes) + 1),
             };
             let rho = slice_mut(a.rho, nall);
-            let cutsq = cutsq_of(cutsq, a.ntypes);
-            let scene = Scene { list: &raw_list(l, nall)?, cutsq, three_d: dimension == 3, newton: newton != 0 };
+            let scene = Scene { list: &list, cutsq, three_d: dimension == 3, newton: newton != 0 };
             if let Some(x) = pair.density_pass(count(stage), &g, rho, &scene)? {
                 *out = exchange_of(x);
             }
@@ -446,18 +436,34 @@ pub unsafe extern "C" fn dmp_pair_rho_sum(
     unsafe {
         entry(err, || {
             let pair = object(p)?;
-            let (a, l) = (try_ref(atoms, "atoms")?, try_ref(list, "neighbour list")?);
+            let (a, list, cutsq) = pair_views(atoms, list, cutsq)?;
             let nall = count(a.nall);
             let x = vec3(a.x, nall);
             let typ = slice(a.type_, nall);
             let mass = slice(a.mass, count(a.ntypes) + 1);
             let rho = slice_mut(a.rho, nall);
-            let cutsq = cutsq_of(cutsq, a.ntypes);
             let keep = if frozen != 0 { Some((slice(mask, nall), frozen)) } else { None };
-            let local = (a.nlocal.clamp(0, a.nall.max(0)) as usize, newton != 0);
-            let list = raw_list(l, nall)?;
-            let did = pair.rho_sum(x, typ, mass, rho, &list, cutsq, dimension == 3, local, ntimestep, keep)?;
+            let nlocal = a.nlocal.clamp(0, a.nall.max(0)) as usize;
+            let (three_d, newton) = (dimension == 3, newton != 0);
+            let did =
+                pair.rho_sum(DensityScene { x, typ, mass, rho, list: &list, cutsq, three_d, nlocal, newton, ntimestep, keep })?;
             Ok(did as c_int)
         })
+    }
+}
+
+/// The atoms, the neighbour list (its indices checked against the atoms' count) and the
+/// (ntypes+1)² squared cutoffs of an entry's arguments ([`dmp_pair_compute`]'s).
+///
+/// # Safety
+/// The pointers as the entry's contract (rust/ffi/mod.rs) has them.
+unsafe fn pair_views<'a>(
+    atoms: *const DmpAtoms,
+    list: *const DmpNeighList,
+    cutsq: *const f64,
+) -> Result<(&'a DmpAtoms, RawList<'a>, &'a [f64]), UserError> {
+    unsafe {
+        let (a, l) = (try_ref(atoms, "atoms")?, try_ref(list, "neighbour list")?);
+        Ok((a, raw_list(l, count(a.nall))?, cutsq_of(cutsq, a.ntypes)))
     }
 }

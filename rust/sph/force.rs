@@ -11,7 +11,9 @@ use super::base::{
 use super::dt_reset::{self, Limits, Motion, StepLimit};
 use super::eos::{AtomState, EquationOfState};
 use super::kernel::KernelKind;
-use super::loops::{self, AllPairsAtomViscosity, Inviscid, SomePairsAtomViscosity, TypePairViscosity, TypePairs, Viscous};
+use super::loops::{
+    self, AllPairsAtomViscosity, ForceArgs, Inviscid, SomePairsAtomViscosity, TypePairViscosity, TypePairs, Viscous,
+};
 use super::multiphase::summation;
 use super::multiphase::surface::SurfaceTension;
 use super::tally::{Tally, VirialTally};
@@ -483,15 +485,17 @@ impl<E: EquationOfState, M: ViscousTerm, L: NeighborList, V: Viscous> KernelLoop
     fn run<K: Kernel, D: Dim, const WENDLAND: bool, T: Tally>(self, tally: &mut T) {
         let ForceLoop { tab, visc, state, p, out, list, newton, summation: by_sum, .. } = self;
         if M::MULTIPHASE && by_sum {
-            summation::forces::<K, T, L, V>(tab, visc, state, p, out, list, newton, tally)
-        } else if M::MULTIPHASE {
-            loops::multiphase::<K, T, L, V>(tab, visc, state, p, out, list, newton, tally)
+            return summation::forces::<K, T, L, V>(tab, visc, state, p, out, list, newton, tally);
+        }
+        let a = ForceArgs { tab, visc, state, p, out, list, newton, tally };
+        if M::MULTIPHASE {
+            loops::multiphase::<K, T, L, V>(a)
         } else if M::MORRIS {
-            loops::morris::<K, T, L, V>(tab, visc, state, p, out, list, newton, tally)
+            loops::morris::<K, T, L, V>(a)
         } else if E::LONG_RANGE_CORRECTION.is_some() {
-            loops::monaghan::<K, T, L, V, true>(tab, visc, state, p, out, list, newton, tally)
+            loops::monaghan::<K, T, L, V, true>(a)
         } else {
-            loops::monaghan::<K, T, L, V, false>(tab, visc, state, p, out, list, newton, tally)
+            loops::monaghan::<K, T, L, V, false>(a)
         }
     }
 }

@@ -423,6 +423,35 @@ fn inside(rsq: f64, cutsq: f64) -> bool {
     !(rsq >= cutsq)
 }
 
+/// The inputs and outputs of one force loop ([`monaghan`], [`morris`], [`multiphase`] and
+/// their scalar references): the type-pair tables, where the viscous coefficient comes from,
+/// `state[k]` of atom k from the style's equation of state, the atoms, the rates the loop adds
+/// to, the half neighbour list, LAMMPS' newton_pair and the virial tally.
+pub struct ForceArgs<'a, 'o, T, L, V> {
+    pub tab: &'a TypePairs,
+    pub visc: &'a V,
+    pub state: &'a [[f64; 2]],
+    pub p: &'a Particles<'a>,
+    pub out: &'a mut Rates<'o>,
+    pub list: &'a L,
+    pub newton: bool,
+    pub tally: &'a mut T,
+}
+
+/// `simd::run_on($isa, $job)` with `$newton` turned into the constant `$N` that `$job` names:
+/// with it on, every j receives its share without a test.
+macro_rules! run_newton {
+    ($isa:expr, $newton:expr, |$n:ident| $job:expr) => {
+        if $newton {
+            const $n: bool = true;
+            simd::run_on($isa, $job)
+        } else {
+            const $n: bool = false;
+            simd::run_on($isa, $job)
+        }
+    };
+}
+
 /// Momentum, continuity and energy equations with Monaghan's artificial viscosity
 /// (Monaghan 1992) for `sph/taitwater`, `sph/idealgas`, `sph/lj` and `sph/nasgliquid`.
 ///
@@ -439,52 +468,20 @@ fn inside(rsq: f64, cutsq: f64) -> bool {
 /// and added them one double at a time, 15 % of the loop's instructions) added in a fixed order
 /// at its end, and the j atoms' shares written back lane by lane in the neighbour list's order:
 /// the same result every run for the same list.
-#[allow(clippy::too_many_arguments)]
-pub fn monaghan<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool>(
-    tab: &TypePairs,
-    visc: &V,
-    state: &[[f64; 2]],
-    p: &Particles,
-    out: &mut Rates,
-    list: &L,
-    newton: bool,
-    tally: &mut T,
-) {
-    if short_lists(list) {
-        return reference::monaghan::<K, T, L, V, LJ_LRC>(tab, visc, state, p, out, list, newton, tally);
+pub fn monaghan<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool>(a: ForceArgs<T, L, V>) {
+    if short_lists(a.list) {
+        return reference::monaghan::<K, T, L, V, LJ_LRC>(a);
     }
-    monaghan_on::<K, T, L, V, LJ_LRC>(simd::best(), tab, visc, state, p, out, list, newton, tally)
+    monaghan_on::<K, T, L, V, LJ_LRC>(simd::best(), a)
 }
 
 /// [`monaghan`] with the instruction set `isa` (tests run every one the CPU has).
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn monaghan_on<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool>(
-    isa: Isa,
-    tab: &TypePairs,
-    visc: &V,
-    state: &[[f64; 2]],
-    p: &Particles,
-    out: &mut Rates,
-    list: &L,
-    newton: bool,
-    tally: &mut T,
-) {
-    // newton a constant of the loop: with it on, every j receives its share without a test
-    if newton {
-        simd::run_on(isa, Monaghan::<K, T, L, V, LJ_LRC, true> { tab, visc, state, p, out, list, tally, kernel: PhantomData })
-    } else {
-        simd::run_on(isa, Monaghan::<K, T, L, V, LJ_LRC, false> { tab, visc, state, p, out, list, tally, kernel: PhantomData })
-    }
+pub(crate) fn monaghan_on<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool>(isa: Isa, a: ForceArgs<T, L, V>) {
+    run_newton!(isa, a.newton, |N| Monaghan::<K, T, L, V, LJ_LRC, N> { a, kernel: PhantomData })
 }
 
-struct Monaghan<'a, 'b, K, T, L, V, const LJ_LRC: bool, const NEWTON: bool> {
-    tab: &'a TypePairs,
-    visc: &'a V,
-    state: &'a [[f64; 2]],
-    p: &'a Particles<'a>,
-    out: &'a mut Rates<'b>,
-    list: &'a L,
-    tally: &'a mut T,
+struct Monaghan<'a, 'o, K, T, L, V, const LJ_LRC: bool, const NEWTON: bool> {
+    a: ForceArgs<'a, 'o, T, L, V>,
     kernel: PhantomData<K>,
 }
 
@@ -493,7 +490,7 @@ impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool, const
 {
     #[inline(always)]
     fn run<G: Gather>(self, g: G) {
-        let Monaghan { tab, visc, state, p, out, list, tally, .. } = self;
+        let ForceArgs { tab, visc, state, p, out, list, tally, .. } = self.a;
         let nlocal = p.nlocal;
         // every per-atom array cut to the atoms' count, so that one test of j per lane lets the
         // compiler drop the bounds checks of the arrays it indexes
@@ -588,43 +585,18 @@ impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool, const
 /// pair's μ; the sum from `visc`), whose energy share is −½ of that scalar times |Δv|².
 /// `state[k][0] = P_k/ρ_k²`. Vectorised as [`monaghan`], with 1/ρ per atom instead of a
 /// division per pair.
-#[allow(clippy::too_many_arguments)]
-pub fn morris<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
-    tab: &TypePairs,
-    visc: &V,
-    state: &[[f64; 2]],
-    p: &Particles,
-    out: &mut Rates,
-    list: &L,
-    newton: bool,
-    tally: &mut T,
-) {
-    if short_lists(list) {
-        return reference::morris::<K, T, L, V>(tab, visc, state, p, out, list, newton, tally);
+pub fn morris<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(a: ForceArgs<T, L, V>) {
+    if short_lists(a.list) {
+        return reference::morris::<K, T, L, V>(a);
     }
-    morris_on::<K, T, L, V>(simd::best(), tab, visc, state, p, out, list, newton, tally)
+    morris_on::<K, T, L, V>(simd::best(), a)
 }
 
 /// [`morris`] with the instruction set `isa`.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn morris_on<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
-    isa: Isa,
-    tab: &TypePairs,
-    visc: &V,
-    state: &[[f64; 2]],
-    p: &Particles,
-    out: &mut Rates,
-    list: &L,
-    newton: bool,
-    tally: &mut T,
-) {
-    let inv_rho = if V::NONE { Vec::new() } else { inverses(&p.rho[..p.x.len()]) };
+pub(crate) fn morris_on<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(isa: Isa, a: ForceArgs<T, L, V>) {
+    let inv_rho = if V::NONE { Vec::new() } else { inverses(&a.p.rho[..a.p.x.len()]) };
     let inv_rho = &inv_rho;
-    if newton {
-        simd::run_on(isa, Morris::<K, T, L, V, true> { tab, visc, state, p, inv_rho, out, list, tally, kernel: PhantomData })
-    } else {
-        simd::run_on(isa, Morris::<K, T, L, V, false> { tab, visc, state, p, inv_rho, out, list, tally, kernel: PhantomData })
-    }
+    run_newton!(isa, a.newton, |N| Morris::<K, T, L, V, N> { a, inv_rho, kernel: PhantomData })
 }
 
 /// 1/v of every entry.
@@ -632,23 +604,17 @@ fn inverses(v: &[f64]) -> Vec<f64> {
     v.iter().map(|&r| 1.0 / r).collect()
 }
 
-struct Morris<'a, 'b, K, T, L, V, const NEWTON: bool> {
-    tab: &'a TypePairs,
-    visc: &'a V,
-    state: &'a [[f64; 2]],
-    p: &'a Particles<'a>,
+struct Morris<'a, 'o, K, T, L, V, const NEWTON: bool> {
+    a: ForceArgs<'a, 'o, T, L, V>,
     /// 1/ρ per atom (empty without viscosity)
     inv_rho: &'a [f64],
-    out: &'a mut Rates<'b>,
-    list: &'a L,
-    tally: &'a mut T,
     kernel: PhantomData<K>,
 }
 
 impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const NEWTON: bool> Job for Morris<'_, '_, K, T, L, V, NEWTON> {
     #[inline(always)]
     fn run<G: Gather>(self, g: G) {
-        let Morris { tab, visc, state, p, inv_rho, out, list, tally, .. } = self;
+        let Morris { a: ForceArgs { tab, visc, state, p, out, list, tally, .. }, inv_rho, .. } = self;
         let nlocal = p.nlocal;
         let nall = p.x.len();
         let (x, v, typ, state) = (p.x, &p.v[..nall], &p.typ[..nall], &state[..nall]);
@@ -749,44 +715,19 @@ impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const NEWTON: bool> Job f
 /// so that each phase's energy changes by its own p dV work and each pair keeps the total
 /// energy. `state[k][0]` is P/ρ² of atom k (the force styles' state), so P/ρ = (P/ρ²) ρ.
 /// Vectorised as [`morris`]; the scalar form is [`reference::multiphase`].
-#[allow(clippy::too_many_arguments)]
-pub fn multiphase<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
-    tab: &TypePairs,
-    visc: &V,
-    state: &[[f64; 2]],
-    p: &Particles,
-    out: &mut Rates,
-    list: &L,
-    newton: bool,
-    tally: &mut T,
-) {
-    if short_lists(list) {
-        return reference::multiphase::<K, T, L, V>(tab, visc, state, p, out, list, newton, tally);
+pub fn multiphase<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(a: ForceArgs<T, L, V>) {
+    if short_lists(a.list) {
+        return reference::multiphase::<K, T, L, V>(a);
     }
-    multiphase_on::<K, T, L, V>(simd::best(), tab, visc, state, p, out, list, newton, tally)
+    multiphase_on::<K, T, L, V>(simd::best(), a)
 }
 
 /// [`multiphase`] with the instruction set `isa`.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn multiphase_on<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
-    isa: Isa,
-    tab: &TypePairs,
-    visc: &V,
-    state: &[[f64; 2]],
-    p: &Particles,
-    out: &mut Rates,
-    list: &L,
-    newton: bool,
-    tally: &mut T,
-) {
-    let nall = p.x.len();
-    let inv_rho = &inverses(&p.rho[..nall]);
-    let pres = &pressures(state, p.rho, nall);
-    if newton {
-        simd::run_on(isa, Multiphase::<K, T, L, V, true> { tab, visc, pres, p, inv_rho, out, list, tally, kernel: PhantomData })
-    } else {
-        simd::run_on(isa, Multiphase::<K, T, L, V, false> { tab, visc, pres, p, inv_rho, out, list, tally, kernel: PhantomData })
-    }
+pub(crate) fn multiphase_on<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(isa: Isa, a: ForceArgs<T, L, V>) {
+    let nall = a.p.x.len();
+    let inv_rho = &inverses(&a.p.rho[..nall]);
+    let pres = &pressures(a.state, a.p.rho, nall);
+    run_newton!(isa, a.newton, |N| Multiphase::<K, T, L, V, N> { a, pres, inv_rho, kernel: PhantomData })
 }
 
 /// The pressure P = (P/ρ²) ρ² of the first `n` atoms.
@@ -794,24 +735,19 @@ fn pressures(state: &[[f64; 2]], rho: &[f64], n: usize) -> Vec<f64> {
     state[..n].iter().zip(&rho[..n]).map(|(s, &r)| s[0] * (r * r)).collect()
 }
 
-struct Multiphase<'a, 'b, K, T, L, V, const NEWTON: bool> {
-    tab: &'a TypePairs,
-    visc: &'a V,
+struct Multiphase<'a, 'o, K, T, L, V, const NEWTON: bool> {
+    a: ForceArgs<'a, 'o, T, L, V>,
     /// P per atom
     pres: &'a [f64],
-    p: &'a Particles<'a>,
     /// 1/ρ per atom
     inv_rho: &'a [f64],
-    out: &'a mut Rates<'b>,
-    list: &'a L,
-    tally: &'a mut T,
     kernel: PhantomData<K>,
 }
 
 impl<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const NEWTON: bool> Job for Multiphase<'_, '_, K, T, L, V, NEWTON> {
     #[inline(always)]
     fn run<G: Gather>(self, g: G) {
-        let Multiphase { tab, visc, pres, p, inv_rho, out, list, tally, .. } = self;
+        let Multiphase { a: ForceArgs { tab, visc, p, out, list, tally, .. }, pres, inv_rho, .. } = self;
         let nlocal = p.nlocal;
         let nall = p.x.len();
         let (x, v, typ, rho) = (p.x, &p.v[..nall], &p.typ[..nall], &p.rho[..nall]);
@@ -957,13 +893,8 @@ pub(crate) fn heat_on<K: Kernel, L: NeighborList, const PRODUCT: bool>(
     list: &L,
     newton: bool,
 ) {
-    let inv_rho = inverses(&p.rho[..p.x.len()]);
-    let inv_rho = &inv_rho;
-    if newton {
-        simd::run_on(isa, Heat::<K, L, PRODUCT, true> { tab, p, u, inv_rho, desph, list, kernel: PhantomData })
-    } else {
-        simd::run_on(isa, Heat::<K, L, PRODUCT, false> { tab, p, u, inv_rho, desph, list, kernel: PhantomData })
-    }
+    let inv_rho = &inverses(&p.rho[..p.x.len()]);
+    run_newton!(isa, newton, |N| Heat::<K, L, PRODUCT, N> { tab, p, u, inv_rho, desph, list, kernel: PhantomData })
 }
 
 struct Heat<'a, K, L, const PRODUCT: bool, const NEWTON: bool> {
@@ -1025,6 +956,21 @@ impl<K: Kernel, L: NeighborList, const PRODUCT: bool, const NEWTON: bool> Job fo
     }
 }
 
+/// The inputs and output of the density sum ([`rho_sum`] and its scalar reference): the
+/// type-pair tables, the atoms' positions and types (owned and ghost), the densities it
+/// writes, the half neighbour list, LAMMPS' nlocal and newton_pair, and `keep = (mask, bits)`:
+/// atoms whose mask has a bit of `bits` keep their density.
+pub struct DensityArgs<'a, L> {
+    pub tab: &'a TypePairs,
+    pub x: &'a [[f64; 3]],
+    pub typ: &'a [i32],
+    pub rho: &'a mut [f64],
+    pub list: &'a L,
+    pub nlocal: usize,
+    pub newton: bool,
+    pub keep: Option<(&'a [i32], i32)>,
+}
+
 /// Density by summation, as `sph/rhosum`: ρ_i = m_i W(0) + Σ_j m_j W(r_ij), with the quartic
 /// kernel (`WENDLAND`: the Wendland C2 kernel) and the self-contribution's h that of the i–i
 /// pair. Over a half neighbour list, each pair's W is computed once and added to both atoms:
@@ -1038,36 +984,16 @@ impl<K: Kernel, L: NeighborList, const PRODUCT: bool, const NEWTON: bool> Job fo
 /// that follows (the pair is in both ranks' lists). Atoms whose mask has a bit of
 /// `keep = (mask, bits)` keep their density and receive nothing (ghost copies included, so
 /// the reverse communication brings them +0.0); their neighbours still count them.
-#[allow(clippy::too_many_arguments)]
-pub fn rho_sum<D: Dim, L: NeighborList, const WENDLAND: bool>(
-    tab: &TypePairs,
-    x: &[[f64; 3]],
-    typ: &[i32],
-    rho: &mut [f64],
-    list: &L,
-    nlocal: usize,
-    newton: bool,
-    keep: Option<(&[i32], i32)>,
-) {
-    if short_lists(list) {
-        return reference::rho_sum::<D, L, WENDLAND>(tab, x, typ, rho, list, nlocal, newton, keep);
+pub fn rho_sum<D: Dim, L: NeighborList, const WENDLAND: bool>(a: DensityArgs<L>) {
+    if short_lists(a.list) {
+        return reference::rho_sum::<D, L, WENDLAND>(a);
     }
-    rho_sum_on::<D, L, WENDLAND>(simd::best(), tab, x, typ, rho, list, nlocal, newton, keep)
+    rho_sum_on::<D, L, WENDLAND>(simd::best(), a)
 }
 
 /// [`rho_sum`] with the instruction set `isa`.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn rho_sum_on<D: Dim, L: NeighborList, const WENDLAND: bool>(
-    isa: Isa,
-    tab: &TypePairs,
-    x: &[[f64; 3]],
-    typ: &[i32],
-    rho: &mut [f64],
-    list: &L,
-    nlocal: usize,
-    newton: bool,
-    keep: Option<(&[i32], i32)>,
-) {
+pub(crate) fn rho_sum_on<D: Dim, L: NeighborList, const WENDLAND: bool>(isa: Isa, a: DensityArgs<L>) {
+    let DensityArgs { tab, x, typ, rho, list, nlocal, newton, keep } = a;
     if newton {
         let first = nlocal.min(rho.len());
         rho[first..].fill(0.0);

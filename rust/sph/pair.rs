@@ -13,6 +13,7 @@ pub use super::base::VirialRequest;
 use super::base::{AtomPressureTemperature, AtomTemperatures, Base, Example, Needs, PairStyle, RatesStyle};
 pub use super::base::{Comm, Exchange, Positions};
 use super::kernel::KernelKind;
+use super::rhosum::DensityScene;
 use super::viscosity::ViscosityRules;
 use super::{NeighborList, Particles, Rates};
 use crate::args::{Result, UserError};
@@ -319,21 +320,8 @@ impl SphPair {
     /// `keep = (mask, bits)` (walls of `fix sph/fullstationary`). Returns whether it did: the
     /// caller then adds the ghosts' sums to their owners if `newton` (see
     /// [`super::loops::rho_sum`]) and updates the ghosts.
-    #[allow(clippy::too_many_arguments)]
-    pub fn rho_sum<L: NeighborList>(
-        &self,
-        x: &[[f64; 3]],
-        typ: &[i32],
-        mass: &[f64],
-        rho: &mut [f64],
-        list: &L,
-        cutsq: &[f64],
-        three_d: bool,
-        local: (usize, bool),
-        ntimestep: i64,
-        keep: Option<(&[i32], i32)>,
-    ) -> Result<bool> {
-        by_role!(&self.0, density, s => s.rho_sum(x, typ, mass, rho, list, cutsq, three_d, local, ntimestep, keep), Err(wrong_role(s.base(), "does not sum density")))
+    pub fn rho_sum<L: NeighborList>(&self, scene: DensityScene<L>) -> Result<bool> {
+        by_role!(&self.0, density, s => s.rho_sum(scene), Err(wrong_role(s.base(), "does not sum density")))
     }
 
     fn label(&self) -> &str {

@@ -6,7 +6,7 @@
 
 use super::base::{parse_kernel, with_kernel, Base, Example, KernelLoop, Needs, PairStyle};
 use super::kernel::{Dim, Kernel, KernelKind};
-use super::loops::{self, TypePairs};
+use super::loops::{self, DensityArgs};
 use super::tally::Tally;
 use super::timestep::Limit;
 use super::viscosity::ViscosityRules;
@@ -65,22 +65,29 @@ impl PairStyle for RhoSum {
     }
 }
 
+/// The inputs and output of a density sum ([`super::pair::SphPair::rho_sum`]): positions and
+/// types of the owned and ghost atoms, per-type masses (index 0 unused), the densities it
+/// writes, the half neighbour list, the (ntypes+1)² squared cutoffs as LAMMPS set them, 3D or
+/// 2D, LAMMPS' nlocal and newton_pair, the time step's number, and `keep = (mask, bits)`: atoms
+/// whose mask has a bit of `bits` keep their density.
+pub struct DensityScene<'a, L> {
+    pub x: &'a [[f64; 3]],
+    pub typ: &'a [i32],
+    pub mass: &'a [f64],
+    pub rho: &'a mut [f64],
+    pub list: &'a L,
+    pub cutsq: &'a [f64],
+    pub three_d: bool,
+    pub nlocal: usize,
+    pub newton: bool,
+    pub ntimestep: i64,
+    pub keep: Option<(&'a [i32], i32)>,
+}
+
 impl RhoSum {
     /// See [`super::pair::SphPair::rho_sum`].
-    #[allow(clippy::too_many_arguments)]
-    pub fn rho_sum<L: NeighborList>(
-        &self,
-        x: &[[f64; 3]],
-        typ: &[i32],
-        mass: &[f64],
-        rho: &mut [f64],
-        list: &L,
-        cutsq: &[f64],
-        three_d: bool,
-        (nlocal, newton): (usize, bool),
-        ntimestep: i64,
-        keep: Option<(&[i32], i32)>,
-    ) -> Result<bool> {
+    pub fn rho_sum<L: NeighborList>(&self, s: DensityScene<L>) -> Result<bool> {
+        let DensityScene { x, typ, mass, rho, list, cutsq, three_d, nlocal, newton, ntimestep, keep } = s;
         if self.nstep == 0 || ntimestep % self.nstep != 0 {
             return Ok(false);
         }
@@ -90,32 +97,36 @@ impl RhoSum {
                 return Err(UserError("lammps-dmp internal error: atom masks shorter than the atoms".into()));
             }
         }
-        with_kernel(three_d, self.base.kernel, None, DensityLoop { tab, x, typ, rho, list, nlocal, newton, keep });
+        let sum = DensityArgs { tab, x, typ, rho, list, nlocal, newton, keep };
+        with_kernel(three_d, self.base.kernel, None, DensityLoop(sum));
         Ok(true)
     }
 }
 
-struct DensityLoop<'a, L> {
-    tab: &'a TypePairs,
-    x: &'a [[f64; 3]],
-    typ: &'a [i32],
-    rho: &'a mut [f64],
-    list: &'a L,
-    nlocal: usize,
-    newton: bool,
-    keep: Option<(&'a [i32], i32)>,
-}
+struct DensityLoop<'a, L>(DensityArgs<'a, L>);
 
 impl<L: NeighborList> KernelLoop for DensityLoop<'_, L> {
     fn run<K: Kernel, D: Dim, const WENDLAND: bool, T: Tally>(self, _tally: &mut T) {
-        let s = self;
-        loops::rho_sum::<D, L, WENDLAND>(s.tab, s.x, s.typ, s.rho, s.list, s.nlocal, s.newton, s.keep)
+        loops::rho_sum::<D, L, WENDLAND>(self.0)
     }
 }
 
 #[cfg(test)]
 mod tests {
+    use super::DensityScene;
     use crate::sph::cloud::*;
+
+    /// The density sum of step 4 over every atom of `c` (all owned), newton on.
+    fn step_4<'a>(
+        c: &'a Cloud,
+        rho: &'a mut [f64],
+        list: &'a OwnedList,
+        cutsq: &'a [f64],
+        three_d: bool,
+    ) -> DensityScene<'a, OwnedList> {
+        let (x, typ, mass, nlocal) = (&c.x[..], &c.typ[..], &c.mass[..], c.x.len());
+        DensityScene { x, typ, mass, rho, list, cutsq, three_d, nlocal, newton: true, ntimestep: 4, keep: None }
+    }
 
     #[test]
     fn rho_sum_of_a_lattice_is_its_density() {
@@ -137,18 +148,17 @@ mod tests {
             let centre = if three_d { (n * n * n) / 2 } else { (n * n) / 2 };
             let list = c.half_list();
             let cutsq = p.cutsq_of_set_pairs();
-            let local = (c.x.len(), true);
-            assert!(p.rho_sum(&c.x, &c.typ, &c.mass, &mut rho, &list, &cutsq, three_d, local, 4, None).unwrap());
+            assert!(p.rho_sum(step_4(&c, &mut rho, &list, &cutsq, three_d)).unwrap());
             let expected = m / a.powi(if three_d { 3 } else { 2 });
             assert_relative_eq!(rho[centre], expected, max_relative = 2e-3);
             // nstep = 3: not on step 4
             let p3 = style(PairKind::RhoSum, 1, &[&["1", "1", "0.35"]], &["3"]);
-            assert!(!p3.rho_sum(&c.x, &c.typ, &c.mass, &mut rho, &list, &cutsq, three_d, local, 4, None).unwrap());
+            assert!(!p3.rho_sum(step_4(&c, &mut rho, &list, &cutsq, three_d)).unwrap());
             // the Wendland C2 kernel sums to the lattice's density too, a little less closely at
             // h = 3.5 a (2.5e-3 in 2D)
             let pw = style(PairKind::RhoSum, 1, &[&["1", "1", "0.35"]], &["1", "kernel", "wendland"]);
             let mut rho_w = vec![0.0; c.x.len()];
-            assert!(pw.rho_sum(&c.x, &c.typ, &c.mass, &mut rho_w, &list, &cutsq, three_d, local, 4, None).unwrap());
+            assert!(pw.rho_sum(step_4(&c, &mut rho_w, &list, &cutsq, three_d)).unwrap());
             assert_relative_eq!(rho_w[centre], expected, max_relative = 4e-3);
             assert!(rho_w[centre] != rho[centre]);
         }
@@ -193,9 +203,10 @@ mod tests {
                 for newton in [true, false] {
                     let mut rho = c.rho.clone();
                     let keep = if keep_some { Some((&mask[..], 0b100)) } else { None };
-                    assert!(p
-                        .rho_sum(&c.x, &c.typ, &c.mass, &mut rho, &list, &cutsq, three_d, (nlocal, newton), 2, keep)
-                        .unwrap());
+                    let (x, typ, mass, list, cutsq) = (&c.x[..], &c.typ[..], &c.mass[..], &list, &cutsq[..]);
+                    let scene =
+                        DensityScene { x, typ, mass, rho: &mut rho, list, cutsq, three_d, nlocal, newton, ntimestep: 2, keep };
+                    assert!(p.rho_sum(scene).unwrap());
                     let mut beyond = 0;
                     #[allow(clippy::needless_range_loop, reason = "i indexes every per-atom array of the cloud")]
                     for i in 0..n {

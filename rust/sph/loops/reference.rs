@@ -2,18 +2,11 @@
 //! neighbour at a time): the reference the vectorised loops are tested against, and the loops
 //! that run where the neighbour lists are short (see `short_lists`).
 
-use super::{kernel_fd, neighbour, within_cutoff, PairConst, TypePairs, Viscous};
+use super::{kernel_fd, neighbour, within_cutoff, DensityArgs, ForceArgs, TypePairs, Viscous};
 use crate::sph::kernel::{wendland_w0, wendland_w_sq, Dim, Kernel};
 use crate::sph::tally::Tally;
-use crate::sph::{NeighborList, Particles, Rates};
+use crate::sph::{NeighborList, Particles};
 use crate::vec3::{dot, sub};
-
-impl TypePairs {
-    #[inline(always)]
-    fn row_ref(&self, itype: usize) -> &[PairConst] {
-        &self.pairs[itype * self.n1..(itype + 1) * self.n1]
-    }
-}
 
 /// `x` if `keep`, else +0.0, without a branch (a select of the bits: exact).
 #[inline(always)]
@@ -33,17 +26,8 @@ fn keep_if(keep: bool, x: f64) -> f64 {
 ///
 /// Atom i's sums stay in registers over its neighbours (i is never its own neighbour, so each
 /// memory cell still receives the same additions in the same order as upstream's loop).
-#[allow(clippy::too_many_arguments)]
-pub fn monaghan<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool>(
-    tab: &TypePairs,
-    visc: &V,
-    state: &[[f64; 2]],
-    p: &Particles,
-    out: &mut Rates,
-    list: &L,
-    newton: bool,
-    tally: &mut T,
-) {
+pub fn monaghan<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool>(a: ForceArgs<T, L, V>) {
+    let ForceArgs { tab, visc, state, p, out, list, newton, tally } = a;
     let nlocal = p.nlocal;
     // every per-atom array cut to the atoms' count, so that one test of j per neighbour lets
     // the compiler drop the bounds checks of the arrays it indexes
@@ -58,7 +42,7 @@ pub fn monaghan<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: 
         let rhoi = rho[i];
         let itype = typ[i] as usize;
         let imass = p.mass[itype];
-        let row = tab.row_ref(itype);
+        let row = tab.row(itype);
         let [fi, ci] = state[i];
         let ai = visc.atom(i);
         let (mut fsum, mut drho_i, mut de_i) = (f[i], drho[i], desph[i]);
@@ -107,17 +91,8 @@ pub fn monaghan<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: 
 /// `sph/taitwater/morris`: an extra force m_i m_j (μ_i + μ_j)/(ρ_i ρ_j) F_ij Δv (2μ with the
 /// pair's μ; the sum from `visc`), whose energy share is −½ of that scalar times |Δv|².
 /// `state[k][0] = P_k/ρ_k²`. Atom i's sums stay in registers, as in [`monaghan`].
-#[allow(clippy::too_many_arguments)]
-pub fn morris<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
-    tab: &TypePairs,
-    visc: &V,
-    state: &[[f64; 2]],
-    p: &Particles,
-    out: &mut Rates,
-    list: &L,
-    newton: bool,
-    tally: &mut T,
-) {
+pub fn morris<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(a: ForceArgs<T, L, V>) {
+    let ForceArgs { tab, visc, state, p, out, list, newton, tally } = a;
     let nlocal = p.nlocal;
     // every per-atom array cut to the atoms' count, so that one test of j per neighbour lets
     // the compiler drop the bounds checks of the arrays it indexes
@@ -132,7 +107,7 @@ pub fn morris<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
         let rhoi = rho[i];
         let itype = typ[i] as usize;
         let imass = p.mass[itype];
-        let row = tab.row_ref(itype);
+        let row = tab.row(itype);
         let fi = state[i][0];
         let ai = visc.atom(i);
         let (mut fsum, mut drho_i, mut de_i) = (f[i], drho[i], desph[i]);
@@ -178,17 +153,8 @@ pub fn morris<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
 /// [`super::multiphase`] one pair at a time: the volume-weighted (Colagrossi & Landrini 2003)
 /// pressure force −m_i m_j (P_i + P_j)/(ρ_i ρ_j) F_ij Δx and Morris' viscous force, continuity
 /// dρ_i/dt = ρ_i Σ (m_j/ρ_j) F_ij Δv·Δx and each side's p dV work.
-#[allow(clippy::too_many_arguments)]
-pub fn multiphase<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
-    tab: &TypePairs,
-    visc: &V,
-    state: &[[f64; 2]],
-    p: &Particles,
-    out: &mut Rates,
-    list: &L,
-    newton: bool,
-    tally: &mut T,
-) {
+pub fn multiphase<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(a: ForceArgs<T, L, V>) {
+    let ForceArgs { tab, visc, state, p, out, list, newton, tally } = a;
     let nlocal = p.nlocal;
     let nall = p.x.len();
     let (x, v, rho, typ, state) = (p.x, &p.v[..nall], &p.rho[..nall], &p.typ[..nall], &state[..nall]);
@@ -200,7 +166,7 @@ pub fn multiphase<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
         let (xi, vi, rhoi) = (x[i], v[i], rho[i]);
         let itype = typ[i] as usize;
         let imass = p.mass[itype];
-        let row = tab.row_ref(itype);
+        let row = tab.row(itype);
         let pi = pressure(i);
         let ai = visc.atom(i);
         let (mut fsum, mut vol_sum, mut de_i) = (f[i], 0.0, desph[i]);
@@ -259,7 +225,7 @@ pub fn heat<K: Kernel, L: NeighborList, const PRODUCT: bool>(
     for ii in 0..list.len() {
         let i = list.atom(ii);
         let (rhoi, ui) = (rho[i], u[i]);
-        let row = tab.row_ref(typ[i] as usize);
+        let row = tab.row(typ[i] as usize);
         let mut de_i = desph[i];
         for (j, _, rsq, pc) in within_cutoff(x[i], row, x, typ, list.neighbors(i)) {
             let wfd = kernel_fd::<K>(pc, rsq);
@@ -292,17 +258,8 @@ pub fn heat<K: Kernel, L: NeighborList, const PRODUCT: bool>(
 /// that follows (the pair is in both ranks' lists). Atoms whose mask has a bit of
 /// `keep = (mask, bits)` keep their density and receive nothing (ghost copies included, so
 /// the reverse communication brings them +0.0); their neighbours still count them.
-#[allow(clippy::too_many_arguments, reason = "the signature of the loop it is the reference of")]
-pub fn rho_sum<D: Dim, L: NeighborList, const WENDLAND: bool>(
-    tab: &TypePairs,
-    x: &[[f64; 3]],
-    typ: &[i32],
-    rho: &mut [f64],
-    list: &L,
-    nlocal: usize,
-    newton: bool,
-    keep: Option<(&[i32], i32)>,
-) {
+pub fn rho_sum<D: Dim, L: NeighborList, const WENDLAND: bool>(a: DensityArgs<L>) {
+    let DensityArgs { tab, x, typ, rho, list, nlocal, newton, keep } = a;
     if newton {
         let first = nlocal.min(rho.len());
         rho[first..].fill(0.0);
@@ -333,14 +290,14 @@ fn rho_sum_pairs<D: Dim, L: NeighborList, const WENDLAND: bool, const KEEP: bool
             continue;
         }
         let itype = typ[i] as usize;
-        let pc = &tab.row_ref(itype)[itype];
+        let pc = &tab.row(itype)[itype];
         rho[i] = pc.jmass * if WENDLAND { wendland_w0::<D>(pc.h) } else { D::quartic_w0(pc.h) };
     }
     for ii in 0..list.len() {
         let i = list.atom(ii);
         let xi = x[i];
         let itype = typ[i] as usize;
-        let row = tab.row_ref(itype);
+        let row = tab.row(itype);
         let mi = row[itype].jmass;
         let mut rho_i = 0.0;
         for &jraw in list.neighbors(i) {

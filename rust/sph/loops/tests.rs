@@ -201,32 +201,28 @@ fn force(c: &Cloud, isa: Option<Isa>, form: Form, visc: Visc, kernel: (bool, boo
         let some = SomePairsAtomViscosity { a: &c.visc_atom };
         let all = AllPairsAtomViscosity { a: &c.visc_atom };
         macro_rules! go {
-            ($k:ty, $t:expr, $v:expr) => {
+            ($k:ty, $t:expr, $v:expr) => {{
+                let a = ForceArgs {
+                    tab: &c.tab,
+                    visc: $v,
+                    state: &c.state,
+                    p: &p,
+                    out: &mut rates,
+                    list: &c.list,
+                    newton,
+                    tally: $t,
+                };
                 match (isa, form) {
-                    (None, Morris) => reference::morris::<$k, _, _, _>(&c.tab, $v, &c.state, &p, &mut rates, &c.list, newton, $t),
-                    (None, Multiphase) => {
-                        reference::multiphase::<$k, _, _, _>(&c.tab, $v, &c.state, &p, &mut rates, &c.list, newton, $t)
-                    }
-                    (None, MonaghanLrc) => {
-                        reference::monaghan::<$k, _, _, _, true>(&c.tab, $v, &c.state, &p, &mut rates, &c.list, newton, $t)
-                    }
-                    (None, Monaghan) => {
-                        reference::monaghan::<$k, _, _, _, false>(&c.tab, $v, &c.state, &p, &mut rates, &c.list, newton, $t)
-                    }
-                    (Some(isa), Morris) => {
-                        morris_on::<$k, _, _, _>(isa, &c.tab, $v, &c.state, &p, &mut rates, &c.list, newton, $t)
-                    }
-                    (Some(isa), Multiphase) => {
-                        multiphase_on::<$k, _, _, _>(isa, &c.tab, $v, &c.state, &p, &mut rates, &c.list, newton, $t)
-                    }
-                    (Some(isa), MonaghanLrc) => {
-                        monaghan_on::<$k, _, _, _, true>(isa, &c.tab, $v, &c.state, &p, &mut rates, &c.list, newton, $t)
-                    }
-                    (Some(isa), Monaghan) => {
-                        monaghan_on::<$k, _, _, _, false>(isa, &c.tab, $v, &c.state, &p, &mut rates, &c.list, newton, $t)
-                    }
+                    (None, Morris) => reference::morris::<$k, _, _, _>(a),
+                    (None, Multiphase) => reference::multiphase::<$k, _, _, _>(a),
+                    (None, MonaghanLrc) => reference::monaghan::<$k, _, _, _, true>(a),
+                    (None, Monaghan) => reference::monaghan::<$k, _, _, _, false>(a),
+                    (Some(isa), Morris) => morris_on::<$k, _, _, _>(isa, a),
+                    (Some(isa), Multiphase) => multiphase_on::<$k, _, _, _>(isa, a),
+                    (Some(isa), MonaghanLrc) => monaghan_on::<$k, _, _, _, true>(isa, a),
+                    (Some(isa), Monaghan) => monaghan_on::<$k, _, _, _, false>(isa, a),
                 }
-            };
+            }};
         }
         macro_rules! visc {
             ($k:ty, $t:expr) => {
@@ -419,16 +415,22 @@ fn rho_sum_equals_the_scalar_reference() {
                     let mut rho = c.rho.clone();
                     let k = if keep { Some((&c.mask[..], 2)) } else { None };
                     macro_rules! go {
-                        ($d:ty, $w:expr) => {
+                        ($d:ty, $w:expr) => {{
+                            let a = DensityArgs {
+                                tab: &c.tab,
+                                x: &c.x,
+                                typ: &c.typ,
+                                rho: &mut rho,
+                                list: &c.list,
+                                nlocal: c.nlocal,
+                                newton,
+                                keep: k,
+                            };
                             match isa {
-                                None => {
-                                    reference::rho_sum::<$d, _, $w>(&c.tab, &c.x, &c.typ, &mut rho, &c.list, c.nlocal, newton, k)
-                                }
-                                Some(i) => {
-                                    rho_sum_on::<$d, _, $w>(i, &c.tab, &c.x, &c.typ, &mut rho, &c.list, c.nlocal, newton, k)
-                                }
+                                None => reference::rho_sum::<$d, _, $w>(a),
+                                Some(i) => rho_sum_on::<$d, _, $w>(i, a),
                             }
-                        };
+                        }};
                     }
                     match (three_d, wendland) {
                         (false, false) => go!(D2, false),

@@ -34,6 +34,34 @@ pub fn tallied_ends(nlocal: usize, newton: bool, i: usize, j: usize, mut add: im
     }
 }
 
+/// The virial (xx, yy, zz, xy, xz, yz) of a central force `f·Δx` between two atoms.
+#[inline(always)]
+pub fn central_virial(f: f64, del: [f64; 3]) -> [f64; 6] {
+    let [dx, dy, dz] = del;
+    [dx * dx * f, dy * dy * f, dz * dz * f, dx * dy * f, dx * dz * f, dy * dz * f]
+}
+
+/// Tally the virial `v` of an interaction between i and j with this rank's shares: into the
+/// global sum `global` ([`global_shares`]) and half into each tallied end's row of `per_atom`
+/// ([`tallied_ends`]); `None`: not requested.
+#[inline(always)]
+pub fn tally_virial(
+    nlocal: usize,
+    newton: bool,
+    i: usize,
+    j: usize,
+    v: [f64; 6],
+    global: Option<&mut [f64; 6]>,
+    per_atom: Option<&mut [[f64; 6]]>,
+) {
+    if let Some(g) = global {
+        global_shares(nlocal, newton, i, j, |w| (0..6).for_each(|k| g[k] += w * v[k]));
+    }
+    if let Some(a) = per_atom {
+        tallied_ends(nlocal, newton, i, j, |e| (0..6).for_each(|k| a[e][k] += 0.5 * v[k]));
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

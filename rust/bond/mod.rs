@@ -8,7 +8,7 @@
 
 pub mod kv;
 
-use crate::ev::{global_shares, tallied_ends};
+use crate::ev::{central_virial, global_shares, tallied_ends, tally_virial};
 
 /// Per-atom arrays of local + ghost atoms that a bond loop reads.
 pub struct BondAtoms<'a> {
@@ -62,16 +62,9 @@ impl BondTally for EvTally<'_> {
         if let Some(ea) = self.eatom.as_deref_mut() {
             tallied_ends(nlocal, newton, i, j, |k| ea[k] += 0.5 * ebond);
         }
-        if self.virial.is_none() && self.vatom.is_none() {
-            return;
-        }
-        let [dx, dy, dz] = del;
-        let v = [dx * dx * fbond, dy * dy * fbond, dz * dz * fbond, dx * dy * fbond, dx * dz * fbond, dy * dz * fbond];
-        if let Some(g) = self.virial.as_deref_mut() {
-            global_shares(nlocal, newton, i, j, |w| (0..6).for_each(|k| g[k] += w * v[k]));
-        }
-        if let Some(va) = self.vatom.as_deref_mut() {
-            tallied_ends(nlocal, newton, i, j, |a| (0..6).for_each(|k| va[a][k] += 0.5 * v[k]));
+        if self.virial.is_some() || self.vatom.is_some() {
+            let v = central_virial(fbond, del);
+            tally_virial(nlocal, newton, i, j, v, self.virial.as_deref_mut(), self.vatom.as_deref_mut());
         }
     }
 }

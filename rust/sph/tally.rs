@@ -2,7 +2,7 @@
 //! tally no pair energy (all SPH styles): global virial and per-atom virial, newton on or off.
 //! Chosen once per compute: a scene that asks for no virial pays nothing per pair.
 
-use crate::ev::{global_shares, tallied_ends};
+use crate::ev::{central_virial, tally_virial};
 
 pub trait Tally {
     /// Tally a central pair force `fpair·Δx` between i and j.
@@ -32,9 +32,7 @@ pub struct VirialTally<'a> {
 impl Tally for VirialTally<'_> {
     #[inline]
     fn pair(&mut self, i: usize, j: usize, fpair: f64, del: [f64; 3]) {
-        let [dx, dy, dz] = del;
-        let v = [dx * dx * fpair, dy * dy * fpair, dz * dz * fpair, dx * dy * fpair, dx * dz * fpair, dy * dz * fpair];
-        self.add(i, j, v);
+        self.add(i, j, central_virial(fpair, del));
     }
 
     #[inline]
@@ -48,13 +46,7 @@ impl VirialTally<'_> {
     /// Add one pair's virial `v` with LAMMPS' shares ([`crate::ev`]).
     #[inline]
     fn add(&mut self, i: usize, j: usize, v: [f64; 6]) {
-        let (nlocal, newton) = (self.nlocal, self.newton);
-        if let Some(g) = self.global.as_deref_mut() {
-            global_shares(nlocal, newton, i, j, |w| (0..6).for_each(|k| g[k] += w * v[k]));
-        }
-        if let Some(a) = self.per_atom.as_deref_mut() {
-            tallied_ends(nlocal, newton, i, j, |e| (0..6).for_each(|k| a[e][k] += 0.5 * v[k]));
-        }
+        tally_virial(self.nlocal, self.newton, i, j, v, self.global.as_deref_mut(), self.per_atom.as_deref_mut());
     }
 }
 

@@ -5,7 +5,7 @@
 use super::{kernel_fd, neighbour, within_cutoff, DensityArgs, ForceArgs, TypePairs, Viscous};
 use crate::sph::kernel::{wendland_w0, wendland_w_sq, Dim, Kernel};
 use crate::sph::tally::Tally;
-use crate::sph::{NeighborList, Particles};
+use crate::sph::{NeighborList, Particles, Rates};
 use crate::vec3::{dot, sub};
 
 /// `x` if `keep`, else +0.0, without a branch (a select of the bits: exact).
@@ -28,6 +28,26 @@ fn keep_if(keep: bool, x: f64) -> f64 {
 /// memory cell still receives the same additions in the same order as upstream's loop).
 pub fn monaghan<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool>(a: ForceArgs<T, L, V>) {
     let ForceArgs { tab, visc, state, p, out, list, newton, tally } = a;
+    monaghan_loop::<K, T, L, V, LJ_LRC>(tab, visc, state, p, out, list, newton, tally)
+}
+
+/// [`monaghan`]'s loop, with the inputs of [`ForceArgs`] as parameters of their own: the
+/// compiler knows that a reference parameter aliases no other, not so two references read from
+/// a struct's fields, and reloads these after every store to the rates. Taking the struct
+/// itself cost 1.7 % more instructions in water_collapse's Pair (callgrind, 10 steps: 239.2
+/// against 235.2 M, this loop and the density sum's; Xeon, Sapphire-Rapids-class).
+#[inline(never)]
+#[allow(clippy::too_many_arguments, reason = "a parameter per reference, see above")]
+fn monaghan_loop<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: bool>(
+    tab: &TypePairs,
+    visc: &V,
+    state: &[[f64; 2]],
+    p: &Particles,
+    out: &mut Rates,
+    list: &L,
+    newton: bool,
+    tally: &mut T,
+) {
     let nlocal = p.nlocal;
     // every per-atom array cut to the atoms' count, so that one test of j per neighbour lets
     // the compiler drop the bounds checks of the arrays it indexes
@@ -93,6 +113,22 @@ pub fn monaghan<K: Kernel, T: Tally, L: NeighborList, V: Viscous, const LJ_LRC: 
 /// `state[k][0] = P_k/ρ_k²`. Atom i's sums stay in registers, as in [`monaghan`].
 pub fn morris<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(a: ForceArgs<T, L, V>) {
     let ForceArgs { tab, visc, state, p, out, list, newton, tally } = a;
+    morris_loop::<K, T, L, V>(tab, visc, state, p, out, list, newton, tally)
+}
+
+/// [`morris`]'s loop, its inputs parameters of their own as in [`monaghan_loop`].
+#[inline(never)]
+#[allow(clippy::too_many_arguments, reason = "a parameter per reference, see monaghan_loop")]
+fn morris_loop<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
+    tab: &TypePairs,
+    visc: &V,
+    state: &[[f64; 2]],
+    p: &Particles,
+    out: &mut Rates,
+    list: &L,
+    newton: bool,
+    tally: &mut T,
+) {
     let nlocal = p.nlocal;
     // every per-atom array cut to the atoms' count, so that one test of j per neighbour lets
     // the compiler drop the bounds checks of the arrays it indexes
@@ -155,6 +191,22 @@ pub fn morris<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(a: ForceArgs<T, 
 /// dρ_i/dt = ρ_i Σ (m_j/ρ_j) F_ij Δv·Δx and each side's p dV work.
 pub fn multiphase<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(a: ForceArgs<T, L, V>) {
     let ForceArgs { tab, visc, state, p, out, list, newton, tally } = a;
+    multiphase_loop::<K, T, L, V>(tab, visc, state, p, out, list, newton, tally)
+}
+
+/// [`multiphase`]'s loop, its inputs parameters of their own as in [`monaghan_loop`].
+#[inline(never)]
+#[allow(clippy::too_many_arguments, reason = "a parameter per reference, see monaghan_loop")]
+fn multiphase_loop<K: Kernel, T: Tally, L: NeighborList, V: Viscous>(
+    tab: &TypePairs,
+    visc: &V,
+    state: &[[f64; 2]],
+    p: &Particles,
+    out: &mut Rates,
+    list: &L,
+    newton: bool,
+    tally: &mut T,
+) {
     let nlocal = p.nlocal;
     let nall = p.x.len();
     let (x, v, rho, typ, state) = (p.x, &p.v[..nall], &p.rho[..nall], &p.typ[..nall], &state[..nall]);
@@ -270,7 +322,8 @@ pub fn rho_sum<D: Dim, L: NeighborList, const WENDLAND: bool>(a: DensityArgs<L>)
     }
 }
 
-#[inline(always)]
+/// Not inlined, so that its references stay parameters (see [`monaghan_loop`]).
+#[inline(never)]
 fn rho_sum_pairs<D: Dim, L: NeighborList, const WENDLAND: bool, const KEEP: bool>(
     tab: &TypePairs,
     x: &[[f64; 3]],

@@ -254,17 +254,9 @@ pub unsafe extern "C" fn dmp_pair_pass(
     err: *mut DmpError,
 ) -> bool {
     unsafe {
-        guard(err, || {
-            let out = try_mut(exchange, "exchange")?;
-            *out = DmpExchange::NONE;
-            let pair = object(p)?;
-            let (a, list, cutsq) = pair_views(atoms, list, cutsq)?;
+        staged(p, (atoms, list, cutsq), (dimension, newton), exchange, err, |pair, a, scene| {
             let f = vec3_mut(a.f, count(a.nall));
-            let scene = Scene { list: &list, cutsq, three_d: dimension == 3, newton: newton != 0 };
-            if let Some(x) = pair.pass(count(stage), &particles(a), f, &scene)? {
-                *out = exchange_of(x);
-            }
-            Ok(())
+            Ok(pair.pass(count(stage), &particles(a), f, scene)?.map(exchange_of))
         })
     }
 }
@@ -289,11 +281,7 @@ pub unsafe extern "C" fn dmp_pair_density_pass(
     err: *mut DmpError,
 ) -> bool {
     unsafe {
-        guard(err, || {
-            let out = try_mut(exchange, "exchange")?;
-            *out = DmpExchange::NONE;
-            let pair = object(p)?;
-            let (a, list, cutsq) = pair_views(atoms, list, cutsq)?;
+        staged(p, (atoms, list, cutsq), (dimension, newton), exchange, err, |pair, a, scene| {
             let nall = count(a.nall);
             let g = Positions {
                 nlocal: a.nlocal.clamp(0, a.nall.max(0)) as usize,
@@ -301,10 +289,34 @@ pub unsafe extern "C" fn dmp_pair_density_pass(
                 typ: slice(a.type_, nall),
                 mass: slice(a.mass, count(a.ntypes) + 1),
             };
-            let rho = slice_mut(a.rho, nall);
+            Ok(pair.density_pass(count(stage), &g, slice_mut(a.rho, nall), scene)?.map(exchange_of))
+        })
+    }
+}
+
+/// What [`dmp_pair_pass`] and [`dmp_pair_density_pass`] share: `*exchange` set to none, then
+/// `pass` run on the style with the atoms and the scene, and the communication it returns
+/// written to `*exchange`.
+///
+/// # Safety
+/// The pointers as for the entries that call it.
+unsafe fn staged(
+    p: *mut DmpPair,
+    (atoms, list, cutsq): (*const DmpAtoms, *const DmpNeighList, *const f64),
+    (dimension, newton): (c_int, c_int),
+    exchange: *mut DmpExchange,
+    err: *mut DmpError,
+    pass: impl FnOnce(&mut SphPair, &DmpAtoms, &Scene<RawList>) -> Result<Option<DmpExchange>, UserError>,
+) -> bool {
+    unsafe {
+        guard(err, || {
+            let out = try_mut(exchange, "exchange")?;
+            *out = DmpExchange::NONE;
+            let pair = object(p)?;
+            let (a, list, cutsq) = pair_views(atoms, list, cutsq)?;
             let scene = Scene { list: &list, cutsq, three_d: dimension == 3, newton: newton != 0 };
-            if let Some(x) = pair.density_pass(count(stage), &g, rho, &scene)? {
-                *out = exchange_of(x);
+            if let Some(x) = pass(pair, a, &scene)? {
+                *out = x;
             }
             Ok(())
         })

@@ -69,6 +69,12 @@ compute         own all property/atom proc
 dump            own all custom {steps} owners.dump id c_own
 """
 
+# The settings of the cases with a wall: 2D, the atoms below y = {wall} of type 2 (group wall),
+# the others group fluid, no drift across the wall.
+WALLED = dict(
+    dim=2, ntypes=2, uy=0.0,
+    types="region wall block INF INF INF {wall} INF INF\nset region wall type 2\ngroup fluid type 1\ngroup wall type 2")
+
 # Per case: dimension, atom style, number of types, the lines that set up the styles, the thermo
 # columns they add, drift velocity (per unit: lattice spacings per time unit), and state lines.
 CASES = {
@@ -91,8 +97,7 @@ CASES = {
                                     "compute t all sph/t/atom\ncompute ts all reduce sum c_t",
         columns="c_ts"),
     "hybrid-rhosum-taitwater-heatconduction-stationary": dict(
-        dim=2, ntypes=2, uy=0.0,
-        types="region wall block INF INF INF {wall} INF INF\nset region wall type 2\ngroup fluid type 1\ngroup wall type 2",
+        **WALLED,
         state="set type 2 sph/e 2.0",
         body="pair_style hybrid/overlay sph/rhosum 5 sph/taitwater sph/heatconduction\n"
              "pair_coeff * * sph/rhosum 2.5\npair_coeff * * sph/taitwater 1.0 10.0 0.2 2.5\n"
@@ -104,8 +109,7 @@ CASES = {
     # sph/rhosum sums over a half list: ghost sums reach their owners by reverse communication
     # with newton on, each rank sums its own pairs with newton off; walls keep their density
     "rhosum-types-fullstationary": dict(
-        dim=2, ntypes=2, uy=0.0,
-        types="region wall block INF INF INF {wall} INF INF\nset region wall type 2\ngroup fluid type 1\ngroup wall type 2",
+        **WALLED,
         body="pair_style hybrid/overlay sph/rhosum 1 sph/taitwater\n"
              "pair_coeff 1 1 sph/rhosum 2.5\npair_coeff * * sph/taitwater 1.0 10.0 0.2 2.5\n"
              "fix 1 fluid sph\nfix 2 wall sph/fullstationary\n"
@@ -138,8 +142,7 @@ CASES = {
              "compute rho all sph/rho/atom\ncompute rs all reduce sum c_rho",
         columns="ebond c_rs"),
     "viscosity-morris-per-type-heatconduction-fullstationary": dict(
-        dim=2, ntypes=2, uy=0.0,
-        types="region wall block INF INF INF {wall} INF INF\nset region wall type 2\ngroup fluid type 1\ngroup wall type 2",
+        **WALLED,
         state="set type 2 sph/e 2.0",
         body="viscosity powerlaw 0.05 0.7 type 1\nviscosity sutherland 0.08 1.0 type 2\n"
              "pair_style hybrid/overlay sph/taitwater/morris sph/heatconduction\n"

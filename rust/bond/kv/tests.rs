@@ -59,12 +59,16 @@ fn energy(s: &KelvinVoigt, x: &[[f64; 3]], bonds: &[[i32; 3]]) -> f64 {
     e
 }
 
+/// K = 100, r0 = 1, b = 0.5 and two atoms at Δx = (0.9, 1.2, 0), Δv = (0.6, 0.2, 0.2).
+fn two_atoms() -> (KelvinVoigt, [[f64; 3]; 2], [[f64; 3]; 2]) {
+    let s = style(1, &[&["1", "100", "1.0", "0.5"]]);
+    (s, [[0.9, 1.2, 0.0], [0.0, 0.0, 0.0]], [[0.5, 0.4, 0.2], [-0.1, 0.2, 0.0]])
+}
+
 #[test]
 fn two_atoms_equal_the_closed_form() {
     // Δx = (0.9, 1.2, 0): r = 1.5; Δv = (0.6, 0.2, 0.2): ṙ = 0.78/1.5 = 0.52
-    let s = style(1, &[&["1", "100", "1.0", "0.5"]]);
-    let x = [[0.9, 1.2, 0.0], [0.0, 0.0, 0.0]];
-    let v = [[0.5, 0.4, 0.2], [-0.1, 0.2, 0.0]];
+    let (s, x, v) = two_atoms();
     let f = forces(&s, &x, &v, &[[0, 1, 1]]);
     // fbond = −(2·100·0.5 + 0.5·0.52)/1.5 = −66.84
     let fbond = -100.26 / 1.5;
@@ -177,9 +181,7 @@ fn without_dashpot_it_is_harmonic_bit_for_bit() {
 
 #[test]
 fn newton_off_leaves_ghosts_alone_and_tallies_halves() {
-    let s = style(1, &[&["1", "100", "1.0", "0.5"]]);
-    let x = [[0.9, 1.2, 0.0], [0.0, 0.0, 0.0]];
-    let v = [[0.5, 0.4, 0.2], [-0.1, 0.2, 0.0]];
+    let (s, x, v) = two_atoms();
     let atoms = BondAtoms { nlocal: 1, x: &x, v: &v, tag: &[] }; // atom 1 is a ghost
     let (mut e, mut g, mut ea, mut va) = (0.0, [0.0; 6], vec![0.0; 2], vec![[0.0; 6]; 2]);
     let mut f = vec![[0.0; 3]; 2];
@@ -235,9 +237,7 @@ fn tallies_do_not_change_forces() {
 
 #[test]
 fn single_returns_what_compute_applies() {
-    let s = style(1, &[&["1", "100", "1.0", "0.5"]]);
-    let x = [[0.9, 1.2, 0.0], [0.0, 0.0, 0.0]];
-    let v = [[0.5, 0.4, 0.2], [-0.1, 0.2, 0.0]];
+    let (s, x, v) = two_atoms();
     let f = forces(&s, &x, &v, &[[0, 1, 1]]);
     let del = sub(x[0], x[1]);
     let (e, fbond) = s.single(1, dot(del, del), Some((del, sub(v[0], v[1])))).unwrap();

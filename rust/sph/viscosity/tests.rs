@@ -81,25 +81,21 @@ fn bad_commands_say_what_was_expected() {
     ] {
         assert!(e.contains(m), "{e}");
     }
-    let e = err("Arrhenius 1", 2);
-    assert!(e.contains("Arrhenius expects 2 parameters (C1 C2), got 1"), "{e}");
-    let e = err("constant 1 2", 2);
-    assert!(e.contains("Constant expects 1 parameter (A), got 2"), "{e}");
-    let e = err("sutherland 1 -2", 2);
-    assert!(e.contains("viscosity argument 3 (C2) must be a number >= 0, got '-2'"), "{e}");
-    let e = err("arrhenius abc 2", 2);
-    assert!(e.contains("viscosity argument 2 (C1) must be a number >= 0, got 'abc'"), "{e}");
-    let e = err("constant 1 type 3", 2);
-    assert!(e.contains("viscosity argument 4 (Irange) must be an atom type or type range within 1-2, got '3'"), "{e}");
-    let e = err("constant 1 type 1 2", 2);
-    assert!(e.contains("'type' must be followed by exactly one type range"), "{e}");
-    let e = err("none 3", 2);
-    assert!(e.contains("none takes no parameters"), "{e}");
-    // a misspelt keyword is named, not counted as a parameter
-    let e = err("arrhenius 1.83e-4 1879.9 types 1", 2);
-    assert!(e.contains("unknown word 'types' (argument 4): Arrhenius takes 2 parameters (C1 C2)"), "{e}");
-    let e = err("constant 1e-3 tpye 1", 2);
-    assert!(e.contains("unknown word 'tpye' (argument 3)"), "{e}");
+    for (line, expected) in [
+        ("Arrhenius 1", "Arrhenius expects 2 parameters (C1 C2), got 1"),
+        ("constant 1 2", "Constant expects 1 parameter (A), got 2"),
+        ("sutherland 1 -2", "viscosity argument 3 (C2) must be a number >= 0, got '-2'"),
+        ("arrhenius abc 2", "viscosity argument 2 (C1) must be a number >= 0, got 'abc'"),
+        ("constant 1 type 3", "viscosity argument 4 (Irange) must be an atom type or type range within 1-2, got '3'"),
+        ("constant 1 type 1 2", "'type' must be followed by exactly one type range"),
+        ("none 3", "none takes no parameters"),
+        // a misspelt keyword is named, not counted as a parameter
+        ("arrhenius 1.83e-4 1879.9 types 1", "unknown word 'types' (argument 4): Arrhenius takes 2 parameters (C1 C2)"),
+        ("constant 1e-3 tpye 1", "unknown word 'tpye' (argument 3)"),
+    ] {
+        let e = err(line, 2);
+        assert!(e.contains(expected), "{line}: {e}");
+    }
     let e = rules(&[""], 2).unwrap_err().to_string();
     assert!(e.contains("expects a model"), "{e}");
 }

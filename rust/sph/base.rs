@@ -42,6 +42,21 @@ pub struct Example {
     pub coeff: &'static [&'static str],
 }
 
+/// [`PairStyle::base`] and [`PairStyle::base_mut`] of a style whose [`Base`] is its field
+/// `base`, written in its `impl PairStyle`.
+macro_rules! base_field {
+    () => {
+        fn base(&self) -> &Base {
+            &self.base
+        }
+
+        fn base_mut(&mut self) -> &mut Base {
+            &mut self.base
+        }
+    };
+}
+pub(crate) use base_field;
+
 /// What the registry ([`super::pair::SphPair`]) asks of every style. The shared parts have
 /// default methods over [`Base`]. What only some styles do is a trait of its own: a compute that
 /// adds to the rates ([`RatesStyle`]; `sph/rhosum` sums density instead), the per-atom values of

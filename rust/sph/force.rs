@@ -5,8 +5,8 @@
 //! the kernel, the dimension and the tally, each resolved once).
 
 use super::base::{
-    parse_kernel, with_kernel, AtomPressureTemperature, AtomSelection, Base, Comm, Example, Exchange, KernelLoop, Needs,
-    PairStyle, Positions, RatesStyle, Scene, VirialRequest,
+    base_field, parse_kernel, with_kernel, AtomPressureTemperature, AtomSelection, Base, Comm, Example, Exchange, KernelLoop,
+    Needs, PairStyle, Positions, RatesStyle, Scene, VirialRequest,
 };
 use super::dt_reset::{self, Limits, Motion, StepLimit};
 use super::eos::{AtomState, EquationOfState};
@@ -139,13 +139,7 @@ impl<E: EquationOfState, M: ViscousTerm> PairStyle for ForceStyle<E, M> {
         Ok(())
     }
 
-    fn base(&self) -> &Base {
-        &self.base
-    }
-
-    fn base_mut(&mut self) -> &mut Base {
-        &mut self.base
-    }
+    base_field!();
 
     fn coeff(&mut self, ntypes: usize, words: &[&str], setflag: &mut [i32]) -> Result<()> {
         let b = &mut self.base;

@@ -3,7 +3,7 @@
 //!
 //! `pair_coeff I J D h`, both per type pair.
 
-use super::base::{with_kernel, Base, Example, KernelLoop, Needs, PairStyle, RatesStyle, Scene, VirialRequest};
+use super::base::{base_field, with_kernel, Base, Example, KernelLoop, Needs, PairStyle, RatesStyle, Scene, VirialRequest};
 use super::dt_reset::{self, Limits, Motion, StepLimit};
 use super::kernel::{Dim, Kernel};
 use super::loops::{self, TypePairs};
@@ -27,13 +27,7 @@ impl PairStyle for HeatConduction {
         HeatConduction { base: Base::new(label) }
     }
 
-    fn base(&self) -> &Base {
-        &self.base
-    }
-
-    fn base_mut(&mut self) -> &mut Base {
-        &mut self.base
-    }
+    base_field!();
 
     fn coeff(&mut self, ntypes: usize, words: &[&str], setflag: &mut [i32]) -> Result<()> {
         let b = &mut self.base;

@@ -12,7 +12,9 @@
 //! interfaces between unlike conductivities).
 //! The style changes only desph; the sum of E is conserved to round-off.
 
-use super::base::{with_kernel, AtomTemperatures, Base, Example, KernelLoop, Needs, PairStyle, RatesStyle, Scene, VirialRequest};
+use super::base::{
+    base_field, with_kernel, AtomTemperatures, Base, Example, KernelLoop, Needs, PairStyle, RatesStyle, Scene, VirialRequest,
+};
 use super::dt_reset::{Limits, Motion, StepLimit};
 use super::kernel::{Dim, Kernel, KernelKind};
 use super::loops::{self, TypePairs};
@@ -244,13 +246,7 @@ impl PairStyle for HeatGasLiquid {
         HeatGasLiquid { base: Base::new(label), settings: None, phase: Vec::new(), kappa: Vec::new(), temp: Vec::new() }
     }
 
-    fn base(&self) -> &Base {
-        &self.base
-    }
-
-    fn base_mut(&mut self) -> &mut Base {
-        &mut self.base
-    }
+    base_field!();
 
     /// `pair_style sph/heatgasliquid args...`; `ntypes` is 0 when no box exists yet (the type
     /// ranges are then checked against the number of types at the first `pair_coeff`).

@@ -304,7 +304,6 @@ impl SphPair {
     }
 
     /// One evaluation of a style of the rates role (not `sph/rhosum`, see [`Self::rho_sum`]).
-    #[allow(clippy::too_many_arguments)]
     pub fn compute<L: NeighborList>(
         &mut self,
         p: &Particles,

@@ -4,7 +4,7 @@
 //! `pair_style sph/rhosum nstep [kernel quartic|wendland]`, `pair_coeff I J h`; the
 //! self-density of type t uses the h of the t–t pair.
 
-use super::base::{parse_kernel, with_kernel, Base, Example, KernelLoop, Needs, PairStyle};
+use super::base::{base_field, parse_kernel, with_kernel, Base, Example, KernelLoop, Needs, PairStyle};
 use super::kernel::{Dim, Kernel, KernelKind};
 use super::loops::{self, DensityArgs};
 use super::tally::Tally;
@@ -31,13 +31,7 @@ impl PairStyle for RhoSum {
         RhoSum { base, nstep: 0 }
     }
 
-    fn base(&self) -> &Base {
-        &self.base
-    }
-
-    fn base_mut(&mut self) -> &mut Base {
-        &mut self.base
-    }
+    base_field!();
 
     /// `pair_style sph/rhosum nstep [kernel quartic|wendland]`.
     fn settings(&mut self, words: &[&str], _ntypes: usize) -> Result<()> {

@@ -5,13 +5,15 @@
 //! the kernel, the dimension and the tally, each resolved once).
 
 use super::base::{
-    parse_kernel, with_kernel, AtomPressureTemperature, AtomSelection, Base, Comm, Example, Exchange, KernelLoop, Needs,
-    PairStyle, Positions, RatesStyle, Scene, VirialRequest,
+    base_field, parse_kernel, with_kernel, AtomPressureTemperature, AtomSelection, Base, Comm, Example, Exchange, KernelLoop,
+    Needs, PairStyle, Positions, RatesStyle, Scene, VirialRequest,
 };
 use super::dt_reset::{self, Limits, Motion, StepLimit};
 use super::eos::{AtomState, EquationOfState};
 use super::kernel::KernelKind;
-use super::loops::{self, AllPairsAtomViscosity, Inviscid, SomePairsAtomViscosity, TypePairViscosity, TypePairs, Viscous};
+use super::loops::{
+    self, AllPairsAtomViscosity, ForceArgs, Inviscid, SomePairsAtomViscosity, TypePairViscosity, TypePairs, Viscous,
+};
 use super::multiphase::summation;
 use super::multiphase::surface::SurfaceTension;
 use super::tally::{Tally, VirialTally};
@@ -137,13 +139,7 @@ impl<E: EquationOfState, M: ViscousTerm> PairStyle for ForceStyle<E, M> {
         Ok(())
     }
 
-    fn base(&self) -> &Base {
-        &self.base
-    }
-
-    fn base_mut(&mut self) -> &mut Base {
-        &mut self.base
-    }
+    base_field!();
 
     fn coeff(&mut self, ntypes: usize, words: &[&str], setflag: &mut [i32]) -> Result<()> {
         let b = &mut self.base;
@@ -483,15 +479,17 @@ impl<E: EquationOfState, M: ViscousTerm, L: NeighborList, V: Viscous> KernelLoop
     fn run<K: Kernel, D: Dim, const WENDLAND: bool, T: Tally>(self, tally: &mut T) {
         let ForceLoop { tab, visc, state, p, out, list, newton, summation: by_sum, .. } = self;
         if M::MULTIPHASE && by_sum {
-            summation::forces::<K, T, L, V>(tab, visc, state, p, out, list, newton, tally)
-        } else if M::MULTIPHASE {
-            loops::multiphase::<K, T, L, V>(tab, visc, state, p, out, list, newton, tally)
+            return summation::forces::<K, T, L, V>(tab, visc, state, p, out, list, newton, tally);
+        }
+        let a = ForceArgs { tab, visc, state, p, out, list, newton, tally };
+        if M::MULTIPHASE {
+            loops::multiphase::<K, T, L, V>(a)
         } else if M::MORRIS {
-            loops::morris::<K, T, L, V>(tab, visc, state, p, out, list, newton, tally)
+            loops::morris::<K, T, L, V>(a)
         } else if E::LONG_RANGE_CORRECTION.is_some() {
-            loops::monaghan::<K, T, L, V, true>(tab, visc, state, p, out, list, newton, tally)
+            loops::monaghan::<K, T, L, V, true>(a)
         } else {
-            loops::monaghan::<K, T, L, V, false>(tab, visc, state, p, out, list, newton, tally)
+            loops::monaghan::<K, T, L, V, false>(a)
         }
     }
 }

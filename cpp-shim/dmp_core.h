@@ -54,9 +54,14 @@ typedef enum DmpFixStage {
    */
   DmpFixStage_Final = 2,
   /**
-   * fix sph/stationary, both half steps: E and ρ only
+   * fix sph/stationary's second half step: E and ρ only, after checking their rates
    */
   DmpFixStage_StationaryHalf = 3,
+  /**
+   * fix sph/stationary's first half step: E and ρ only, unchecked (it reads the rates the
+   * second half step, or the setup check, of the same force evaluation has passed)
+   */
+  DmpFixStage_StationaryInitial = 4,
   /**
    * fix sph after a run's setup force evaluation: force and rates are finite
    */

@@ -86,8 +86,8 @@ void FixSPH::stage(DmpFixStage which)
   view.max_move = force->pair ? neighbor->cutneighmax : 0.0;
   DmpError err;
   bool ok = dmp_fix_sph(which, &view, &err);
-  // the first half step of fix sph checks nothing (its inputs were checked the stage before)
-  if (which == DmpFixStage_Initial) {
+  // the first half steps check nothing (their inputs were checked the stage before)
+  if (which == DmpFixStage_Initial || which == DmpFixStage_StationaryInitial) {
     if (!ok) error->one(FLERR, err.text);
     return;
   }
@@ -126,7 +126,7 @@ void FixSPH::unpack_forward_comm(int n, int first_atom, double *buf)
 
 void FixSPH::initial_integrate(int)
 {
-  stage(stationary ? DmpFixStage_StationaryHalf : DmpFixStage_Initial);
+  stage(stationary ? DmpFixStage_StationaryInitial : DmpFixStage_Initial);
 }
 
 void FixSPH::final_integrate()

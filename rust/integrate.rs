@@ -146,17 +146,61 @@ fn verdict(a: &SphAtoms, groupbit: i32, hit: bool, which: Fields) -> Result<(), 
 /// previous stage; a value it makes non-finite, by overflow, reaches the next force
 /// evaluation's output, which the final half checks.)
 pub fn sph_initial(a: &mut SphAtoms, groupbit: i32, s: Step) {
-    for i in 0..a.mask.len() {
-        if a.mask[i] & groupbit == 0 {
+    match (a.rmass.is_empty(), whole_group(a.mask, groupbit)) {
+        (true, all) => {
+            let table = kick_per_type(a.mass, s.dtf);
+            let typ = &{ a.typ }[..a.mask.len()];
+            if all {
+                initial_loop(a, |_| true, s, |i| table[typ[i] as usize]);
+            } else {
+                initial_loop(a, |m| m & groupbit != 0, s, |i| table[typ[i] as usize]);
+            }
+        }
+        (false, _) => {
+            let (rmass, dtf) = (&{ a.rmass }[..a.mask.len()], s.dtf);
+            initial_loop(a, |m| m & groupbit != 0, s, |i| dtf / rmass[i]);
+        }
+    }
+}
+
+/// Whether every atom is in the group (the group `all`, or one that holds every owned atom):
+/// then the loops need not read the mask. An AND of all masks, which vectorises.
+fn whole_group(mask: &[i32], groupbit: i32) -> bool {
+    let mut lanes = [!0i32; 8];
+    let chunks = mask.chunks_exact(8);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for (l, m) in lanes.iter_mut().zip(c) {
+            *l &= m;
+        }
+    }
+    lanes.iter().chain(rest).fold(!0, |acc, m| acc & m) & groupbit != 0
+}
+
+/// dtf/mass[t] per type: the quotient the loops would compute per atom, once per type.
+fn kick_per_type(mass: &[f64], dtf: f64) -> Vec<f64> {
+    mass.iter().map(|m| dtf / m).collect()
+}
+
+/// [`sph_initial`]'s loop, for one group test (`in_group`, of an atom's mask) and one way of
+/// getting dtf/m (`dtfm`). Every per-atom slice is cut to the atom count first, so that the
+/// loop's indexing needs no bounds checks.
+#[inline(always)]
+fn initial_loop(a: &mut SphAtoms, in_group: impl Fn(i32) -> bool, s: Step, dtfm: impl Fn(usize) -> f64) {
+    let n = a.mask.len();
+    let (mask, x, v, f, vest) = (&a.mask[..n], &mut a.x[..n], &mut a.v[..n], &a.f[..n], &mut a.vest[..n]);
+    let (rho, drho, esph, desph) = (&mut a.rho[..n], &a.drho[..n], &mut a.esph[..n], &a.desph[..n]);
+    for i in 0..n {
+        if !in_group(mask[i]) {
             continue;
         }
-        let dtfm = s.dtf / a.mass_of(i);
-        a.esph[i] += s.dth * a.desph[i];
-        a.rho[i] += s.dth * a.drho[i];
+        let dtfm = dtfm(i);
+        esph[i] += s.dth * desph[i];
+        rho[i] += s.dth * drho[i];
         for k in 0..3 {
-            a.vest[i][k] = a.v[i][k] + 2.0 * dtfm * a.f[i][k];
-            a.v[i][k] += dtfm * a.f[i][k];
-            a.x[i][k] += s.dtv * a.v[i][k];
+            vest[i][k] = v[i][k] + 2.0 * dtfm * f[i][k];
+            v[i][k] += dtfm * f[i][k];
+            x[i][k] += s.dtv * v[i][k];
         }
     }
 }
@@ -166,29 +210,60 @@ pub fn sph_initial(a: &mut SphAtoms, groupbit: i32, s: Step) {
 /// finite (ρ and E are checked by the pair styles before each force evaluation), or whose new
 /// velocity would carry it farther than `max_move` in the next step (`f64::INFINITY`: no limit).
 pub fn sph_final(a: &mut SphAtoms, groupbit: i32, s: Step, max_move: f64) -> Result<(), FinalFault> {
-    let mut sum = 0.0;
-    // |v + dtf f/m|² of the next drift against (max_move/dt)², as a running maximum
-    let mut fastest = 0.0f64;
-    for i in 0..a.mask.len() {
-        if a.mask[i] & groupbit == 0 {
-            continue;
+    let (sum, fastest) = match (a.rmass.is_empty(), whole_group(a.mask, groupbit)) {
+        (true, all) => {
+            let table = kick_per_type(a.mass, s.dtf);
+            let typ = &{ a.typ }[..a.mask.len()];
+            if all {
+                final_loop(a, |_| true, s, |i| table[typ[i] as usize])
+            } else {
+                final_loop(a, |m| m & groupbit != 0, s, |i| table[typ[i] as usize])
+            }
         }
-        #[cfg(feature = "panic-test")]
-        forced_panic(a, i);
-        let dtfm = s.dtf / a.mass_of(i);
-        let (f, desph, drho) = (a.f[i], a.desph[i], a.drho[i]);
-        for (v, f) in a.v[i].iter_mut().zip(f) {
-            *v += dtfm * f;
+        (false, _) => {
+            let (rmass, dtf) = (&{ a.rmass }[..a.mask.len()], s.dtf);
+            final_loop(a, |m| m & groupbit != 0, s, |i| dtf / rmass[i])
         }
-        a.esph[i] += s.dth * desph;
-        a.rho[i] += s.dth * drho;
-        sum += (sum3(f) + sum3(a.v[i])) + (desph + drho);
-        let u = drift_velocity(a.v[i], f, dtfm);
-        fastest = fastest.max(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-    }
+    };
     let which = Fields { f: true, rates: true, v: true, x: false, vest: false, state: true };
     verdict(a, groupbit, !sum.is_finite(), which).map_err(FinalFault::NonFinite)?;
     runaway(a, groupbit, s, max_move, fastest).map_or(Ok(()), |r| Err(FinalFault::Runaway(r)))
+}
+
+/// [`sph_final`]'s loop: returns the scan's sum and the largest |v + dtf f/m|² of the next
+/// drift. The sum takes the rates and |u|², u = v + dtf f/m (the next drift's velocity): u is
+/// non-finite where f or the new v is, so |u|² stands for both in the scan (a finite u whose
+/// square overflows is a runaway, which the maximum reports).
+#[inline(always)]
+fn final_loop(a: &mut SphAtoms, in_group: impl Fn(i32) -> bool, s: Step, dtfm: impl Fn(usize) -> f64) -> (f64, f64) {
+    let n = a.mask.len();
+    let (mask, v, f) = (&a.mask[..n], &mut a.v[..n], &a.f[..n]);
+    let (rho, drho, esph, desph) = (&mut a.rho[..n], &a.drho[..n], &mut a.esph[..n], &a.desph[..n]);
+    let mut sum = 0.0;
+    // |v + dtf f/m|² of the next drift against (max_move/dt)², as a running maximum
+    let mut fastest = 0.0f64;
+    for i in 0..n {
+        if !in_group(mask[i]) {
+            continue;
+        }
+        #[cfg(feature = "panic-test")]
+        forced_panic(mask, i);
+        let dtfm = dtfm(i);
+        let mut u = [0.0; 3];
+        for k in 0..3 {
+            let kick = dtfm * f[i][k];
+            v[i][k] += kick;
+            u[k] = v[i][k] + kick;
+        }
+        let (de, dr) = (desph[i], drho[i]);
+        esph[i] += s.dth * de;
+        rho[i] += s.dth * dr;
+        let u2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+        sum += (de + dr) + u2;
+        // as f64::max, which ignores a NaN, in one instruction
+        fastest = if u2 > fastest { u2 } else { fastest };
+    }
+    (sum, fastest)
 }
 
 #[inline(always)]
@@ -229,12 +304,12 @@ pub fn setup_runaway(a: &SphAtoms, groupbit: i32, s: Step, max_move: f64) -> Opt
 /// with a message, with `DMP_PANIC_TEST=index` it indexes past the end of a slice, at the first
 /// group atom of the final half step on every rank that owns one.
 #[cfg(feature = "panic-test")]
-fn forced_panic(a: &SphAtoms, i: usize) {
+fn forced_panic(mask: &[i32], i: usize) {
     match std::env::var("DMP_PANIC_TEST").as_deref() {
         Ok("message") => panic!("panic-test: forced panic in sph_final at local atom {i}"),
         Ok("index") => {
-            let n = a.mask.len();
-            let _ = a.mask[n + i];
+            let n = mask.len();
+            let _ = mask[n + i];
         }
         _ => {}
     }
@@ -255,20 +330,39 @@ pub fn sph_setup(a: &mut SphAtoms, groupbit: i32) -> Result<(), NonFinite> {
 }
 
 /// `fix sph/stationary`: the particles stay put; only E and ρ follow their rates (half step).
-/// Fails naming the first atom whose rates or new state are not finite.
-pub fn stationary_half(a: &mut SphAtoms, groupbit: i32, s: Step) -> Result<(), NonFinite> {
-    let mut sum = 0.0;
-    for i in 0..a.mask.len() {
-        if a.mask[i] & groupbit == 0 {
+/// Fails naming the first atom whose rates are not finite, if `check` (the final half: the
+/// first half reads the same rates, which the final half or the setup check already passed).
+pub fn stationary_half(a: &mut SphAtoms, groupbit: i32, s: Step, check: bool) -> Result<(), NonFinite> {
+    // a group of every atom without the mask, so that the loop vectorises; the scan as a flag (an OR
+    // of the atoms' tests, which vectorises too, unlike a floating-point sum)
+    let bad = match (whole_group(a.mask, groupbit), check) {
+        (true, true) => stationary_loop::<true>(a, |_| true, s),
+        (true, false) => stationary_loop::<false>(a, |_| true, s),
+        (false, true) => stationary_loop::<true>(a, |m| m & groupbit != 0, s),
+        (false, false) => stationary_loop::<false>(a, |m| m & groupbit != 0, s),
+    };
+    let which = Fields { f: false, rates: true, v: false, x: false, vest: false, state: true };
+    verdict(a, groupbit, bad, which)
+}
+
+/// [`stationary_half`]'s loop: whether a group atom's rate is not finite (if `CHECK`).
+#[inline(always)]
+fn stationary_loop<const CHECK: bool>(a: &mut SphAtoms, in_group: impl Fn(i32) -> bool, s: Step) -> bool {
+    let n = a.mask.len();
+    let (mask, rho, drho, esph, desph) = (&a.mask[..n], &mut a.rho[..n], &a.drho[..n], &mut a.esph[..n], &a.desph[..n]);
+    let mut bad = false;
+    for i in 0..n {
+        if !in_group(mask[i]) {
             continue;
         }
-        let (desph, drho) = (a.desph[i], a.drho[i]);
-        a.esph[i] += s.dth * desph;
-        a.rho[i] += s.dth * drho;
-        sum += desph + drho;
+        let (de, dr) = (desph[i], drho[i]);
+        esph[i] += s.dth * de;
+        rho[i] += s.dth * dr;
+        if CHECK {
+            bad |= !(de.is_finite() & dr.is_finite());
+        }
     }
-    let which = Fields { f: false, rates: true, v: false, x: false, vest: false, state: true };
-    verdict(a, groupbit, !sum.is_finite(), which)
+    bad
 }
 
 /// After the force evaluation of a run's setup (no integration step follows it until the
@@ -408,7 +502,7 @@ mod tests {
         (o.v[0], o.f[0], o.drho[0], o.de[0]) = ([1.0; 3], [1.0; 3], 1.0, 1.0);
         let mut a = o.atoms();
         sph_initial(&mut a, 1, Step { dtf: 0.5, dtv: 1.0, dth: 0.5 });
-        stationary_half(&mut a, 1, Step { dtf: 0.5, dtv: 1.0, dth: 0.5 }).unwrap();
+        stationary_half(&mut a, 1, Step { dtf: 0.5, dtv: 1.0, dth: 0.5 }, true).unwrap();
         assert_eq!((o.x[0], o.rho[0], o.e[0]), ([0.0; 3], 1.0, 1.0));
     }
 
@@ -456,7 +550,7 @@ mod tests {
                     assert_eq!((at_setup.index, at_setup.field), (in_step.index, in_step.field), "{field}");
                     if field != "force f" {
                         // walls: only the rates matter
-                        assert_eq!(stationary_half(&mut a, 1, s).unwrap_err().field, field);
+                        assert_eq!(stationary_half(&mut a, 1, s, true).unwrap_err().field, field);
                     }
                     in_step
                 }

@@ -48,8 +48,11 @@ pub enum DmpFixStage {
     Initial = 1,
     /// fix sph's second half step
     Final = 2,
-    /// fix sph/stationary, both half steps: E and ρ only
+    /// fix sph/stationary's second half step: E and ρ only, after checking their rates
     StationaryHalf = 3,
+    /// fix sph/stationary's first half step: E and ρ only, unchecked (it reads the rates the
+    /// second half step, or the setup check, of the same force evaluation has passed)
+    StationaryInitial = 4,
     /// fix sph after a run's setup force evaluation: force and rates are finite
     CheckMoving = 8,
     /// fix sph/stationary after a run's setup force evaluation: rates are finite
@@ -63,6 +66,7 @@ c_enum!(
         DmpFixStage::Initial,
         DmpFixStage::Final,
         DmpFixStage::StationaryHalf,
+        DmpFixStage::StationaryInitial,
         DmpFixStage::CheckMoving,
         DmpFixStage::CheckStationary
     ],
@@ -119,7 +123,8 @@ pub unsafe extern "C" fn dmp_fix_sph(stage: c_int, a: *const DmpIntegrate, err: 
                         FinalFault::Runaway(r) => runaway_error(a, tags, r),
                     });
                 }
-                DmpFixStage::StationaryHalf => integrate::stationary_half(&mut atoms, a.groupbit, s),
+                DmpFixStage::StationaryHalf => integrate::stationary_half(&mut atoms, a.groupbit, s, true),
+                DmpFixStage::StationaryInitial => integrate::stationary_half(&mut atoms, a.groupbit, s, false),
                 DmpFixStage::CheckMoving | DmpFixStage::CheckStationary => {
                     let moving = stage == DmpFixStage::CheckMoving;
                     integrate::check_rates(&atoms, a.groupbit, moving).map_err(|bad| non_finite_error(a, tags, stage, bad))?;
@@ -146,7 +151,7 @@ fn atom_name(tags: &[c_int], index: usize) -> String {
 /// The `ERROR:` text for a NaN or infinity an integrator stage found.
 fn non_finite_error(a: &DmpIntegrate, tags: &[c_int], stage: DmpFixStage, bad: integrate::NonFinite) -> UserError {
     let style = match stage {
-        DmpFixStage::StationaryHalf | DmpFixStage::CheckStationary => "fix sph/stationary",
+        DmpFixStage::StationaryHalf | DmpFixStage::StationaryInitial | DmpFixStage::CheckStationary => "fix sph/stationary",
         _ => "fix sph",
     };
     let who = atom_name(tags, bad.index);

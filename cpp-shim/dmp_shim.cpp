@@ -11,6 +11,7 @@
 #include "lammps.h"
 #include "memory.h"
 #include "neigh_list.h"
+#include "output.h"
 #include "pair.h"
 #include "pair_hybrid.h"
 #include "update.h"
@@ -226,17 +227,66 @@ bool time_step_is_adaptive(LAMMPS *lmp)
   return false;
 }
 
-void error_all_if_any(LAMMPS *lmp, bool ok, const DmpError &err)
+namespace {
+// per instance: the deferred checks begun and not yet settled, in the order all ranks began
+// them, and the batch of checks recorded since the last collective (check_outcome_batched)
+struct Deferred {
+  MPI_Request request = MPI_REQUEST_NULL;
+  // [0]: the batch it carries, [1]: its own check; this rank's outcome (its rank if it
+  // failed) and the lowest failing rank once it is known
+  int mine[2] = {INT_MAX, INT_MAX}, first[2] = {INT_MAX, INT_MAX};
+  DmpError err[2];
+};
+
+struct Checks {
+  std::deque<Deferred> queue;
+  bool batch_open = false;    // the same on every rank: the same stages recorded into it
+  int batch_mine = INT_MAX;    // this rank's rank if one of the batch's checks failed here
+  DmpError batch_err;          // the first failure's text
+};
+
+Checks &checks(LAMMPS *lmp)
 {
-  int me = lmp->comm->me, mine = ok ? INT_MAX : me, first = INT_MAX;
-  MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, lmp->world);
-  if (first == INT_MAX) return;
+  static std::map<LAMMPS *, Checks> d;
+  return d[lmp];
+}
+
+// Every rank: end with the text of rank `first` (the lowest failing one), which `err` holds
+// on that rank.
+void report(LAMMPS *lmp, int first, const DmpError &err)
+{
   char text[sizeof err.text];
-  if (me == first) memcpy(text, err.text, sizeof text);
+  if (lmp->comm->me == first) memcpy(text, err.text, sizeof text);
   MPI_Bcast(text, sizeof text, MPI_CHAR, first, lmp->world);
   text[sizeof text - 1] = 0;
-  std::string where = lmp->comm->nprocs > 1 ? " (found on proc " + std::to_string(first) + ")" : "";
-  lmp->error->all(FLERR, text + where);
+  lmp->error->all(FLERR, std::string(text) + " (found on proc " + std::to_string(first) + ")");
+}
+
+// The batch's outcome for a collective that carries it (INT_MAX: none failed here); closes it.
+int take_batch(Checks &c, DmpError &err)
+{
+  int mine = c.batch_open ? c.batch_mine : INT_MAX;
+  if (mine != INT_MAX) err = c.batch_err;
+  c.batch_open = false;
+  c.batch_mine = INT_MAX;
+  return mine;
+}
+}    // namespace
+
+void error_all_if_any(LAMMPS *lmp, bool ok, const DmpError &err)
+{
+  // one rank: nothing to agree on
+  if (lmp->comm->nprocs == 1) {
+    if (!ok) lmp->error->all(FLERR, err.text);
+    return;
+  }
+  // the collective carries the batch recorded before it, which is reported first
+  Checks &c = checks(lmp);
+  DmpError batch;
+  int mine[2] = {take_batch(c, batch), ok ? INT_MAX : lmp->comm->me}, first[2];
+  MPI_Allreduce(mine, first, 2, MPI_INT, MPI_MIN, lmp->world);
+  if (first[0] != INT_MAX) report(lmp, first[0], batch);
+  if (first[1] != INT_MAX) report(lmp, first[1], err);
 }
 
 void check_outcome(LAMMPS *lmp, bool ok, const DmpError &err, bool same_everywhere)
@@ -262,20 +312,6 @@ void report_dt_check(LAMMPS *lmp, int outcome, const DmpError &warning, const Dm
 // deferred per-atom checks
 
 namespace {
-// one deferred check: this rank's outcome, and the lowest failing rank once it is known
-struct Deferred {
-  MPI_Request request = MPI_REQUEST_NULL;
-  int mine = INT_MAX, first = INT_MAX;
-  DmpError err;
-};
-
-// per instance, the checks begun and not yet settled, in the order all ranks began them
-std::map<LAMMPS *, std::deque<Deferred>> &deferred()
-{
-  static std::map<LAMMPS *, std::deque<Deferred>> d;
-  return d;
-}
-
 const char *const CHECKS_FIX_ID = "DMP_CHECKS";
 
 // The internal fix that settles the deferred checks: after the forces of every step (and
@@ -283,11 +319,17 @@ const char *const CHECKS_FIX_ID = "DMP_CHECKS";
 class FixDeferredChecks : public Fix {
  public:
   FixDeferredChecks(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {}
-  int setmask() override { return FixConst::POST_FORCE | FixConst::MIN_POST_FORCE; }
+  int setmask() override { return FixConst::POST_FORCE | FixConst::MIN_POST_FORCE | FixConst::END_OF_STEP; }
   void setup(int) override { settle_deferred_checks(lmp); }
   void min_setup(int) override { settle_deferred_checks(lmp); }
   void post_force(int) override { settle_deferred_checks(lmp); }
   void min_post_force(int) override { settle_deferred_checks(lmp); }
+  // the batch of this step's integrator checks, before anything of this step is written
+  void end_of_step() override
+  {
+    if (update->ntimestep == output->next) settle_deferred_checks(lmp);
+  }
+  void post_run() override { settle_deferred_checks(lmp); }
 };
 
 Fix *create_fix_deferred_checks(LAMMPS *lmp, int narg, char **arg)
@@ -305,40 +347,79 @@ void require_deferred_checks(LAMMPS *lmp)
   map.erase(CHECKS_FIX_ID);
 }
 
+namespace {
+bool have_checks_fix(LAMMPS *lmp)
+{
+  return lmp->comm->nprocs > 1 && lmp->modify->find_fix(CHECKS_FIX_ID) >= 0;
+}
+}    // namespace
+
 void check_outcome_deferred(LAMMPS *lmp, bool ok, const DmpError &err)
 {
   // one rank: nothing to wait for; without the fix (unfix'ed) nothing would settle it
-  if (lmp->comm->nprocs == 1 || lmp->modify->find_fix(CHECKS_FIX_ID) < 0) {
+  if (!have_checks_fix(lmp)) {
     error_all_if_any(lmp, ok, err);
     return;
   }
-  auto &mine = deferred()[lmp];
-  mine.emplace_back();
-  Deferred &d = mine.back();
+  Checks &c = checks(lmp);
+  c.queue.emplace_back();
+  Deferred &d = c.queue.back();
+  d.mine[0] = take_batch(c, d.err[0]);
   if (!ok) {
-    d.mine = lmp->comm->me;
-    d.err = err;
+    d.mine[1] = lmp->comm->me;
+    d.err[1] = err;
   }
-  MPI_Iallreduce(&d.mine, &d.first, 1, MPI_INT, MPI_MIN, lmp->world, &d.request);
+  MPI_Iallreduce(d.mine, d.first, 2, MPI_INT, MPI_MIN, lmp->world, &d.request);
+}
+
+void check_outcome_batched(LAMMPS *lmp, bool ok, const DmpError &err)
+{
+  if (!have_checks_fix(lmp)) {
+    error_all_if_any(lmp, ok, err);
+    return;
+  }
+  Checks &c = checks(lmp);
+  c.batch_open = true;
+  if (!ok && c.batch_mine == INT_MAX) {
+    c.batch_mine = lmp->comm->me;
+    c.batch_err = err;
+  }
+}
+
+bool check_failed_here(LAMMPS *lmp)
+{
+  if (lmp->comm->nprocs == 1) return false;
+  const Checks &c = checks(lmp);
+  if (c.batch_open && c.batch_mine != INT_MAX) return true;
+  for (const Deferred &d : c.queue)
+    if (d.mine[0] != INT_MAX || d.mine[1] != INT_MAX) return true;
+  return false;
 }
 
 void settle_deferred_checks(LAMMPS *lmp)
 {
-  auto it = deferred().find(lmp);
-  if (it == deferred().end()) return;
-  while (!it->second.empty()) {
-    Deferred d = it->second.front();
-    MPI_Wait(&it->second.front().request, MPI_STATUS_IGNORE);
-    d.first = it->second.front().first;
-    it->second.pop_front();
-    if (d.first == INT_MAX) continue;
-    // the rest were begun after the failure: drop them (every rank does) and report it
-    it->second.clear();
-    char text[sizeof d.err.text];
-    if (lmp->comm->me == d.first) memcpy(text, d.err.text, sizeof text);
-    MPI_Bcast(text, sizeof text, MPI_CHAR, d.first, lmp->world);
-    text[sizeof text - 1] = 0;
-    lmp->error->all(FLERR, std::string(text) + " (found on proc " + std::to_string(d.first) + ")");
+  if (lmp->comm->nprocs == 1) return;
+  Checks &c = checks(lmp);
+  while (!c.queue.empty()) {
+    Deferred &d = c.queue.front();
+    MPI_Wait(&d.request, MPI_STATUS_IGNORE);
+    for (int k = 0; k < 2; k++) {
+      if (d.first[k] == INT_MAX) continue;
+      // the rest were begun after the failure: drop them (every rank does) and report it
+      int first = d.first[k];
+      DmpError err = d.err[k];
+      c.queue.clear();
+      c.batch_open = false;
+      report(lmp, first, err);
+    }
+    c.queue.pop_front();
+  }
+  // a batch no deferred check has carried: one collective of its own
+  if (c.batch_open) {
+    DmpError batch;
+    int mine = take_batch(c, batch), first = INT_MAX;
+    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, lmp->world);
+    if (first != INT_MAX) report(lmp, first, batch);
   }
 }
 

@@ -105,12 +105,26 @@ void report_dt_check(LAMMPS_NS::LAMMPS *lmp, int outcome, const DmpError &warnin
 // its own: on one rank an error is raised at once; on several, this rank's outcome enters a
 // non-blocking MPI_Iallreduce that the ranks complete where they wait for each other anyway,
 // after LAMMPS' reverse communication (the post_force of the internal fix DMP_CHECKS, see
-// require_deferred_checks), at the setup of a run, or before the next deferred check. If a
+// require_deferred_checks), at the setup of a run, or before the next deferred check. It
+// carries the batch of check_outcome_batched recorded before it. If a
 // rank failed, every rank then calls error->all with the lowest failing rank's message, before
 // anything of that step is integrated or printed. Every rank must call it.
 void check_outcome_deferred(LAMMPS_NS::LAMMPS *lmp, bool ok, const DmpError &err);
 
-// Complete this instance's deferred checks (every rank calls it); see check_outcome_deferred.
+// The end of an integrator stage's per-atom check that can wait for the next collective of
+// the package (every rank calls it, for the same stages): on one rank, or without the fix
+// DMP_CHECKS, as error_all_if_any; on several, this rank's outcome joins a batch that the next
+// deferred or collective check carries (the next force evaluation's), or that the fix
+// DMP_CHECKS settles at the end of a step with output, at the end of a run or at the next
+// force evaluation, before any other check. Its error is reported before theirs.
+void check_outcome_batched(LAMMPS_NS::LAMMPS *lmp, bool ok, const DmpError &err);
+
+// Whether a check of this rank has failed and is not yet reported (its atoms may be
+// non-finite, or too fast: the integrators leave them where they are until it is).
+bool check_failed_here(LAMMPS_NS::LAMMPS *lmp);
+
+// Complete this instance's deferred checks and batch (every rank calls it); see
+// check_outcome_deferred and check_outcome_batched.
 void settle_deferred_checks(LAMMPS_NS::LAMMPS *lmp);
 
 // Make the internal fix DMP_CHECKS that settles the deferred checks after each force

@@ -76,6 +76,11 @@ void FixSPH::reset_dt()
 
 void FixSPH::stage(DmpFixStage which)
 {
+  bool first_half = which == DmpFixStage_Initial || which == DmpFixStage_StationaryInitial;
+  // a rank whose check of the last step failed, and is not yet reported (the ranks settle it
+  // with the next force evaluation's check), leaves its atoms where they are: they may be
+  // non-finite or carried out of their neighbours' reach
+  if (first_half && check_failed_here(lmp)) return;
   int nlocal = atom->nlocal;
   if (igroup == atom->firstgroup) nlocal = atom->nfirst;
   DmpIntegrate view = integrate_view(atom, nlocal, groupbit, dtf, dtv, 0.5 * dtv);
@@ -87,11 +92,16 @@ void FixSPH::stage(DmpFixStage which)
   DmpError err;
   bool ok = dmp_fix_sph(which, &view, &err);
   // the first half steps check nothing (their inputs were checked the stage before)
-  if (which == DmpFixStage_Initial || which == DmpFixStage_StationaryInitial) {
+  if (first_half) {
     if (!ok) error->one(FLERR, err.text);
     return;
   }
-  error_all_if_any(lmp, ok, err);
+  // the second half steps' checks wait for the package's next collective (no wait of their
+  // own, on several ranks), the setup's are settled at once
+  if (which == DmpFixStage_Final || which == DmpFixStage_StationaryHalf)
+    check_outcome_batched(lmp, ok, err);
+  else
+    error_all_if_any(lmp, ok, err);
 }
 
 // Before the first force evaluation vest = v, on the ghost copies too: otherwise ghosts keep

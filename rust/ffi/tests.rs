@@ -37,7 +37,8 @@ fn enum_values_from_c_are_checked() {
     unsafe { dmp_pair_free(p) };
     assert_eq!(from_c::<AtomQuantity>(2).unwrap(), AtomQuantity::Temperature);
     assert_eq!(from_c::<DmpFixStage>(9).unwrap(), DmpFixStage::CheckStationary);
-    for bad in [4, 5, 7, 10, -1] {
+    assert_eq!(from_c::<DmpFixStage>(4).unwrap(), DmpFixStage::StationaryInitial);
+    for bad in [5, 6, 7, 10, -1] {
         assert!(from_c::<DmpFixStage>(bad).is_err(), "stage {bad}");
     }
 }

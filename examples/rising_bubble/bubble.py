@@ -121,12 +121,13 @@ def analyse(log, dump, n):
     dt = (t[1] - t[0]) / (cols["Step"][1] - cols["Step"][0])
     circ, shapes = [], {}
     for step, atoms in frames:
-        c, area, _ = circularity(contour(atoms, dx))
+        outline = contour(atoms, dx)
+        c, area, _ = circularity(outline)
         tf = step * dt
         circ.append((tf, c, area))
         for ts in SHAPE_TIMES:
             if abs(tf - ts) < 0.5 * DUMP_DT:
-                shapes[ts] = contour(atoms, dx).tolist()
+                shapes[ts] = outline.tolist()
     j = int(np.argmin([c for _, c, _ in circ]))
     res["circularity_min"] = (circ[j][1], circ[j][0])
     res["circularity"] = [dict(t=tf, circularity=c, area=a) for tf, c, a in circ]

@@ -58,8 +58,8 @@ pub struct DmpExchange {
 }
 
 /// The most values per atom a pass communicates (sph/multiphase's curvature sums), for the
-/// shim's comm_forward and comm_reverse. (Read by cbindgen for the header and by the assertion
-/// below, neither of which Debian 13's rustc 1.85 counts as a use.)
+/// shim's comm_forward and comm_reverse. (Read by cbindgen for the header and by a const
+/// assertion in rust/ffi/views.rs, neither of which Debian 13's rustc 1.85 counts as a use.)
 #[allow(dead_code)]
 pub const DMP_EXCHANGE_MAX_WIDTH: c_int = 15;
 const _: () = assert!(DMP_EXCHANGE_MAX_WIDTH as usize == crate::sph::base::EXCHANGE_MAX_WIDTH);
